@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+add_library(metricsfm_test_util STATIC test_util.cpp)
+target_link_libraries(metricsfm_test_util PUBLIC metricsfm_sfm GTest::gtest)
+target_compile_definitions(metricsfm_test_util PUBLIC
+  METRICSFM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  METRICSFM_BINARY="$<TARGET_FILE:metricsfm>")
+
+# metricsfm_add_test(NAME SOURCES... [DEPS ...])
+function(metricsfm_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_compile_options(${name} PRIVATE ${METRICSFM_WARNINGS})
+  target_link_libraries(${name} PRIVATE metricsfm_test_util GTest::gtest_main ${ARG_DEPS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+metricsfm_add_test(test_common SOURCES common/test_progress.cpp)
+metricsfm_add_test(test_io SOURCES io/test_camera_models.cpp io/test_model_io.cpp io/test_database.cpp
+                               io/test_point_cloud.cpp)
+metricsfm_add_test(test_sfm SOURCES sfm/test_colmap_runner.cpp sfm/test_colmap_interop.cpp
+                   DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d)
+metricsfm_add_test(test_cli SOURCES cli/test_cli.cpp)
+add_dependencies(test_cli metricsfm)

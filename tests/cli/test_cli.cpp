@@ -1,0 +1,102 @@
+// The metricsfm program as a user runs it: help, version, exit codes, messages.
+#include <gtest/gtest.h>
+
+#include "../test_util.hpp"
+#include "metricsfm/error.hpp"
+#include "metricsfm/io.hpp"
+#include "metricsfm/sfm/colmap_runner.hpp"
+
+using namespace metricsfm;
+
+namespace {
+
+struct Result {
+  int rc;
+  std::string out;
+};
+
+Result RunCli(std::vector<std::string> args) {
+  args.insert(args.begin(), METRICSFM_BINARY);
+  Result r{0, ""};
+  r.rc = RunProcess(args, {}, [&](const std::string& l) { r.out += l + "\n"; });
+  return r;
+}
+
+}  // namespace
+
+TEST(Cli, Version) {
+  const auto r = RunCli({"--version"});
+  EXPECT_EQ(r.rc, 0);
+  EXPECT_EQ(r.out.rfind("metricsfm 0.", 0), 0u) << r.out;
+}
+
+TEST(Cli, EverySubcommandHasHelp) {
+  for (const char* cmd : {"run", "reconstruct", "scale", "evaluate", "synth", "convert", "info"}) {
+    const auto r = RunCli({cmd, "--help"});
+    EXPECT_EQ(r.rc, 0) << cmd;
+    EXPECT_NE(r.out.find("Usage:"), std::string::npos) << cmd << ": " << r.out;
+  }
+  const auto top = RunCli({"--help"});
+  EXPECT_NE(top.out.find("--workspace"), std::string::npos);
+  EXPECT_NE(top.out.find("--threads"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitWith2) {
+  EXPECT_EQ(RunCli({}).rc, ExitCode(ErrorKind::kUsage));
+  EXPECT_EQ(RunCli({"no-such-command"}).rc, ExitCode(ErrorKind::kUsage));
+  EXPECT_EQ(RunCli({"run", "--images", "a", "--video", "b"}).rc, ExitCode(ErrorKind::kUsage)) << "exclusive inputs";
+  const auto r = RunCli({"run", "--workspace", "/tmp/x"});
+  EXPECT_EQ(r.rc, ExitCode(ErrorKind::kUsage));
+  EXPECT_NE(r.out.find("--images DIR or --video FILE"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadInputExitsWith3AndNamesTheFile) {
+  const auto r = RunCli({"run", "--images", "/no/such/folder", "--workspace", "/tmp/ws"});
+  EXPECT_EQ(r.rc, ExitCode(ErrorKind::kBadInput));
+  EXPECT_EQ(r.out, "metricsfm: bad input: /no/such/folder: not a folder of images\n");
+}
+
+TEST(Cli, ConvertModelAndCloud) {
+  test::TempDir dir;
+  Reconstruction m;
+  Camera c = MakeCamera(CameraModelId::kSimpleRadial, 100, 80, 90);
+  c.camera_id = 1;
+  m.cameras[1] = c;
+  Image im;
+  im.image_id = 1;
+  im.camera_id = 1;
+  im.name = "a.png";
+  im.points2D = {{Eigen::Vector2d(3, 4), 1}};
+  m.images[1] = im;
+  Point3D p;
+  p.point3D_id = 1;
+  p.xyz = {1, 2, 3};
+  p.track = {{1, 0}};
+  m.points3D[1] = p;
+  WriteModel(m, dir / "bin", ModelFormat::kBinary);
+  EXPECT_EQ(RunCli({"convert", "-i", (dir / "bin").string(), "-o", (dir / "txt").string(), "--format", "txt"}).rc, 0);
+  EXPECT_EQ(ReadModel(dir / "txt", ModelFormat::kText), m);
+  EXPECT_EQ(RunCli({"convert", "-i", (dir / "txt").string(), "-o", (dir / "points.ply").string()}).rc, 0);
+  const PointCloud cloud = ReadPly(dir / "points.ply");
+  ASSERT_EQ(cloud.size(), 1u);
+  EXPECT_EQ(cloud.positions[0], Eigen::Vector3f(1, 2, 3));
+  EXPECT_EQ(cloud.FindField("track_length")->values[0], 1);
+  EXPECT_EQ(RunCli({"convert", "-i", (dir / "points.ply").string(), "-o", (dir / "points.pcd").string()}).rc, 0);
+  EXPECT_EQ(ReadPcd(dir / "points.pcd").size(), 1u);
+  const auto info = RunCli({"info", "--model", (dir / "bin").string()});
+  EXPECT_NE(info.out.find("points3D: 1"), std::string::npos) << info.out;
+}
+
+TEST(Cli, CorruptModelIsBadInput) {
+  test::TempDir dir;
+  for (const char* f : {"cameras.bin", "images.bin", "points3D.bin"}) std::ofstream(dir / f) << "xx";
+  const auto r = RunCli({"info", "--model", dir.path().string()});
+  EXPECT_EQ(r.rc, ExitCode(ErrorKind::kBadInput));
+  EXPECT_NE(r.out.find("cameras.bin (byte 0): file ends in the middle of the camera count"), std::string::npos) << r.out;
+}
+
+TEST(Cli, MissingColmapIsAnExternalToolError) {
+  const auto r = RunCli({"info", "--colmap", "/nonexistent/colmap"});
+  EXPECT_EQ(r.rc, ExitCode(ErrorKind::kExternalTool));
+  EXPECT_NE(r.out.find("/nonexistent/colmap"), std::string::npos);
+}

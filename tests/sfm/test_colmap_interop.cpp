@@ -1,0 +1,130 @@
+// Interoperability with the real colmap program: a database we write is matched and mapped by
+// COLMAP, and the model it writes reads back exactly in both formats.
+#include <gtest/gtest.h>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <regex>
+
+#include "../test_util.hpp"
+#include "metricsfm/io.hpp"
+#include "metricsfm/sfm/colmap_runner.hpp"
+
+using namespace metricsfm;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Writes OpenCV SIFT features for every image in `images` into a new database, with one
+// shared SIMPLE_RADIAL camera. Keypoints move by +0.5 px into COLMAP's pixel convention and
+// descriptors are RootSIFT scaled to 512 as COLMAP's matcher expects.
+void WriteDatabase(const fs::path& images, const fs::path& db_path, double focal) {
+  Database db(db_path);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(images)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  const cv::Mat first = cv::imread(files.at(0).string(), cv::IMREAD_GRAYSCALE);
+  const auto cam_id = db.WriteCamera(
+      {MakeCamera(CameraModelId::kSimpleRadial, static_cast<std::uint64_t>(first.cols),
+                  static_cast<std::uint64_t>(first.rows), focal),
+       true});
+  auto sift = cv::SIFT::create(4000);
+  db.BeginTransaction();
+  for (const auto& f : files) {
+    const cv::Mat gray = cv::imread(f.string(), cv::IMREAD_GRAYSCALE);
+    std::vector<cv::KeyPoint> kps;
+    cv::Mat desc;
+    sift->detectAndCompute(gray, cv::noArray(), kps, desc);
+    DatabaseImage im;
+    im.name = f.filename().string();
+    im.camera_id = cam_id;
+    const auto id = db.WriteImage(im);
+    Keypoints k;
+    Descriptors d;
+    for (std::size_t i = 0; i < kps.size(); ++i) {
+      k.data.insert(k.data.end(), {kps[i].pt.x + 0.5f, kps[i].pt.y + 0.5f, kps[i].size / 2.0f,
+                                   static_cast<float>(kps[i].angle * CV_PI / 180.0)});
+      cv::Mat row = desc.row(static_cast<int>(i));
+      row /= std::max(1e-12, cv::norm(row, cv::NORM_L1));
+      cv::sqrt(row, row);
+      for (int j = 0; j < 128; ++j)
+        d.data.push_back(static_cast<std::uint8_t>(std::min(255.0f, std::round(512.0f * row.at<float>(j)))));
+    }
+    db.WriteKeypoints(id, k);
+    db.WriteDescriptors(id, d);
+  }
+  db.Commit();
+}
+
+// Copies the first `n` images of a real set, reduced to `width` pixels across.
+double PrepareStrechaImages(const fs::path& src, const fs::path& dst, int n, int width) {
+  fs::create_directories(dst);
+  double scale = 1;
+  for (int i = 0; i < n; ++i) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%04d.jpg", i);
+    const cv::Mat img = cv::imread((src / name).string());
+    scale = static_cast<double>(width) / img.cols;
+    cv::Mat small;
+    cv::resize(img, small, cv::Size(), scale, scale, cv::INTER_AREA);
+    cv::imwrite((dst / (std::string(name, 4) + ".png")).string(), small);
+  }
+  return 2759.48 * scale;  // fx of the fountain's K.txt
+}
+
+std::map<std::string, long> AnalyzerCounts(const ColmapRunner& colmap, const fs::path& model, const fs::path& ws) {
+  colmap.Run("analyze", "model_analyzer", {"--path", model.string()});
+  std::ifstream log(ws / "log" / "analyze.log");
+  std::map<std::string, long> counts;
+  std::string line;
+  static const std::regex kLine(R"((Cameras|Images|Registered images|Points|Observations): (\d+))");
+  while (std::getline(log, line)) {
+    std::smatch m;
+    if (std::regex_search(line, m, kLine)) counts[m[1]] = std::stol(m[2]);
+  }
+  return counts;
+}
+
+}  // namespace
+
+TEST(ColmapInterop, OurDatabaseIsMatchedAndMappedAndTheModelRoundTrips) {
+  METRICSFM_REQUIRE_COLMAP();
+  METRICSFM_REQUIRE_SHARED_DATA(strecha, "strecha_fountain_p11");
+  test::TempDir ws;
+  const double focal = PrepareStrechaImages(strecha / "images", ws / "images", 5, 768);
+  WriteDatabase(ws / "images", ws / "database.db", focal);
+
+  ColmapRunner colmap(ws / "log");
+  colmap.Run("matching", "exhaustive_matcher",
+             {"--database_path", (ws / "database.db").string(), "--SiftMatching.use_gpu", "0"});
+  {
+    Database db(ws / "database.db");
+    EXPECT_EQ(db.NumRows("matches"), 10u) << "5 images, 10 pairs";
+    EXPECT_GE(db.NumRows("two_view_geometries"), 4u);
+  }
+  fs::create_directories(ws / "sparse");
+  colmap.Run("mapping", "mapper",
+             {"--database_path", (ws / "database.db").string(), "--image_path", (ws / "images").string(),
+              "--output_path", (ws / "sparse").string()});
+  ASSERT_TRUE(HasModel(ws / "sparse" / "0"));
+
+  // Our .bin reader equals COLMAP's own .txt conversion of the same model.
+  const Reconstruction bin = ReadModel(ws / "sparse" / "0", ModelFormat::kBinary);
+  colmap.Run("to_text", "model_converter",
+             {"--input_path", (ws / "sparse" / "0").string(), "--output_path", (ws / "sparse").string(),
+              "--output_type", "TXT"});
+  const Reconstruction txt = ReadModel(ws / "sparse", ModelFormat::kText);
+  EXPECT_EQ(bin.images.size(), 5u) << "every image registers";
+  EXPECT_GT(bin.points3D.size(), 500u);
+  EXPECT_EQ(bin, txt) << "binary and text models must hold the same numbers";
+  EXPECT_LT(bin.MeanReprojectionError(), 1.5);
+
+  // COLMAP reads our writer's .bin with the same counts.
+  WriteModel(bin, ws / "ours", ModelFormat::kBinary);
+  const auto counts = AnalyzerCounts(colmap, ws / "ours", ws.path());
+  EXPECT_EQ(counts.at("Cameras"), static_cast<long>(bin.cameras.size()));
+  EXPECT_EQ(counts.at("Registered images"), static_cast<long>(bin.images.size()));
+  EXPECT_EQ(counts.at("Points"), static_cast<long>(bin.points3D.size()));
+  EXPECT_EQ(counts.at("Observations"), static_cast<long>(bin.NumObservations()));
+}

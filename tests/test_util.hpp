@@ -1,0 +1,53 @@
+// Helpers shared by the test executables.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <random>
+#include <string>
+
+namespace metricsfm::test {
+
+// A fresh folder under the system temp dir, removed when the test ends (kept when
+// METRICSFM_KEEP_TEST_DIRS is set, for debugging).
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "metricsfm";
+    for (auto& c : name)
+      if (c == '/') c = '_';
+    path_ = std::filesystem::temp_directory_path() /
+            ("metricsfm-test-" + name + "-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    if (!std::getenv("METRICSFM_KEEP_TEST_DIRS")) std::filesystem::remove_all(path_);
+  }
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& s) const { return path_ / s; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// ../shared/data/<name> beside the repository, or empty when absent.
+inline std::filesystem::path SharedData(const std::string& name) {
+  const std::filesystem::path p = std::filesystem::path(METRICSFM_SOURCE_DIR) / ".." / "shared" / "data" / name;
+  return std::filesystem::exists(p) ? std::filesystem::canonical(p) : std::filesystem::path();
+}
+
+#define METRICSFM_REQUIRE_SHARED_DATA(var, name)                                              \
+  const std::filesystem::path var = ::metricsfm::test::SharedData(name);                     \
+  if (var.empty()) GTEST_SKIP() << "../shared/data/" name " is absent: real-data test skipped"
+
+// True when a colmap binary is on PATH (or METRICSFM_COLMAP).
+bool ColmapAvailable();
+
+#define METRICSFM_REQUIRE_COLMAP() \
+  if (!::metricsfm::test::ColmapAvailable()) GTEST_SKIP() << "colmap not installed: run tools/setup.sh"
+
+}  // namespace metricsfm::test
