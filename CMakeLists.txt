@@ -46,7 +46,18 @@ function(metricsfm_add_stage name)
   target_link_libraries(metricsfm_${name} PUBLIC ${ARG_DEPS})
 endfunction()
 
+if(METRICSFM_FUZZ)
+  # Instrument all our code for coverage and AddressSanitizer; the fuzz binaries link libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address)
+  set(METRICSFM_BUILD_TESTS OFF)
+  set(METRICSFM_BUILD_BENCH OFF)
+endif()
+
 add_subdirectory(src)
+if(METRICSFM_FUZZ)
+  add_subdirectory(bench/fuzz)
+endif()
 
 if(METRICSFM_BUILD_TESTS)
   enable_testing()

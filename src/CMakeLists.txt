@@ -3,7 +3,7 @@ metricsfm_add_stage(common SOURCES common/error.cpp common/progress.cpp)
 
 metricsfm_add_stage(io
   SOURCES io/atomic_file.cpp io/camera_models.cpp io/reconstruction.cpp io/model_binary.cpp
-          io/model_text.cpp io/database.cpp io/ply.cpp io/point_cloud.cpp io/pcd.cpp
+          io/model_text.cpp io/database.cpp io/ply.cpp io/point_cloud.cpp io/pcd.cpp io/pcd_read.cpp
   DEPS metricsfm_common Eigen3::Eigen SQLite::SQLite3)
 # PCL is only needed by pcd.cpp; keep its include paths off the rest of the tree.
 target_include_directories(metricsfm_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
@@ -11,7 +11,12 @@ target_link_libraries(metricsfm_io PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBR
 
 metricsfm_add_stage(sfm SOURCES sfm/colmap_runner.cpp DEPS metricsfm_io)
 
+metricsfm_add_stage(synth
+  SOURCES synth/layout.cpp synth/camera_path.cpp synth/textures.cpp synth/tracer.cpp synth/render.cpp
+          synth/scan.cpp synth/dataset.cpp
+  DEPS metricsfm_io nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_videoio Threads::Threads)
+
 add_executable(metricsfm cli/main.cpp cli/cmd_pipeline.cpp cli/cmd_tools.cpp cli/cmd_synth.cpp)
 target_compile_options(metricsfm PRIVATE ${METRICSFM_WARNINGS})
-target_link_libraries(metricsfm PRIVATE metricsfm_io metricsfm_sfm CLI11::CLI11)
+target_link_libraries(metricsfm PRIVATE metricsfm_io metricsfm_sfm metricsfm_synth CLI11::CLI11)
 set_target_properties(metricsfm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
 
 #include <fstream>
 #include <random>
@@ -230,9 +232,37 @@ TEST(Pcd, CorruptFileIsBadInput) {
   EXPECT_THROW(ReadPcd(dir / "bad.pcd"), Error);
 }
 
-TEST(Pcd, ReadsTheRealRoomScan) {
+TEST(Pcd, EmptyAndLyingFilesAreBadInputNotACrash) {
+  // PCL 1.13 itself crashes on an empty file; our header check must catch it first.
+  test::TempDir dir;
+  std::ofstream(dir / "empty.pcd").close();
+  EXPECT_THROW(ReadPcd(dir / "empty.pcd"), Error);
+  {
+    std::ofstream out(dir / "lies.pcd");
+    out << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n";
+  }
+  try {
+    ReadPcd(dir / "lies.pcd");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not match POINTS 3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Pcd, ReadsTheRealRoomScanAsPCLDoes) {
   METRICSFM_REQUIRE_SHARED_DATA(dir, "pcl_room_scan");
   const PointCloud c = ReadPcd(dir / "room_scan1.pcd");
+  // Our reader agrees with PCL's on every finite point of a real binary_compressed file.
+  pcl::PointCloud<pcl::PointXYZ> ref;
+  ASSERT_EQ(pcl::io::loadPCDFile(dir / "room_scan1.pcd", ref), 0);
+  std::size_t k = 0;
+  for (const auto& p : ref.points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    ASSERT_LT(k, c.size());
+    ASSERT_EQ(c.positions[k], Eigen::Vector3f(p.x, p.y, p.z)) << k;
+    ++k;
+  }
+  EXPECT_EQ(k, c.size());
   EXPECT_GT(c.size(), 100000u);
   EXPECT_LT(c.size(), 120000u);
   Eigen::Vector3f lo = c.positions[0], hi = lo;

@@ -61,8 +61,9 @@ void WritePly(const PointCloud& cloud, std::ostream& out, PlyFormat format);
 PointCloud ReadXyz(const std::filesystem::path& path);
 void WriteXyz(const PointCloud& cloud, const std::filesystem::path& path);
 
-// PCD through PCL (ascii, binary, binary_compressed): x y z, normal_x.., rgb/rgba, and other
-// float fields as scalar fields.
+// PCD: all three encodings (ascii, binary, binary_compressed) are read by our own strict
+// parser; writing goes through PCL (binary_compressed). x y z, normal_x.., rgb/rgba, and the
+// other single-valued fields as scalar fields; points with a NaN coordinate are dropped.
 PointCloud ReadPcd(const std::filesystem::path& path);
 void WritePcd(const PointCloud& cloud, const std::filesystem::path& path);
 

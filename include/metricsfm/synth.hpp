@@ -1,0 +1,154 @@
+// Synthetic furnished rooms with exact ground truth: the lab every other stage is tested in.
+// A procedural layout of furniture (boxes and cylinders with known top heights) inside a room,
+// rendered by a small ray caster with procedural textures, seen by a handheld phone walk, a
+// photo collection or a video. Deterministic: the same config and seed give the same bytes.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "metricsfm/io/camera_models.hpp"
+#include "metricsfm/io/point_cloud.hpp"
+
+namespace metricsfm {
+
+// A height distribution in metres: normal(mean, sd) clipped to [lo, hi].
+struct HeightPrior {
+  double mean = 0, sd = 0, lo = 0, hi = 0;
+};
+
+// Furniture classes the generator places, with their defining surface.
+enum class FurnitureClass {
+  kDesk,          // top
+  kTable,         // dining table top
+  kChair,         // seat
+  kOfficeChair,   // seat, on a column
+  kStool,         // seat
+  kSofa,          // seat cushion
+  kBed,           // mattress top
+  kCounter,       // kitchen worktop
+  kCoffeeTable,   // top (confusable with seats)
+  kShelf,         // distractor: shelves at arbitrary heights
+  kCabinet,       // distractor: top at arbitrary height
+  kDoor,          // leaf top (door height)
+  kWindowsill,    // sill top
+  kClutter,       // books, boxes, laptops on other furniture
+  kPicture,       // posters and pictures on the walls (top edge recorded)
+};
+const char* FurnitureClassName(FurnitureClass c);
+
+struct FurnitureHeights {
+  HeightPrior desk{0.74, 0.015, 0.70, 0.78};
+  HeightPrior table{0.74, 0.015, 0.71, 0.77};
+  HeightPrior chair{0.46, 0.015, 0.43, 0.50};
+  HeightPrior office_chair{0.47, 0.02, 0.42, 0.52};
+  HeightPrior stool{0.46, 0.02, 0.42, 0.50};
+  HeightPrior sofa{0.43, 0.015, 0.40, 0.47};
+  HeightPrior bed{0.60, 0.03, 0.52, 0.66};
+  HeightPrior counter{0.90, 0.01, 0.88, 0.92};
+  HeightPrior coffee_table{0.45, 0.02, 0.40, 0.50};
+  HeightPrior door{2.03, 0.03, 2.00, 2.10};
+  HeightPrior windowsill{0.90, 0.05, 0.80, 1.00};
+  // Every class at its mean, no spread (tests of everything but the priors).
+  void CollapseToMeans();
+};
+
+enum class CapturePath { kWalk, kCollection, kVideo };
+
+struct SynthConfig {
+  std::uint64_t seed = 1;
+  // Room size ranges (metres); drawn uniformly.
+  double min_width = 3.0, max_width = 9.0;
+  double min_ceiling = 2.4, max_ceiling = 3.5;
+  int furniture_groups = 0;  // desk or table sets, sofas, ...; 0 = chosen from the floor area
+  bool distractors = true;   // shelves, cabinets, clutter, windowsills
+  FurnitureHeights heights;
+
+  // Camera and capture.
+  CapturePath path = CapturePath::kWalk;
+  int num_images = 40;             // frames for video
+  int width = 800, height = 600;
+  double hfov_deg = 65;            // horizontal field of view
+  double k1 = 0;                   // radial distortion (SIMPLE_RADIAL) when non-zero
+  double min_camera_height = 1.3, max_camera_height = 1.7;
+  double min_pitch_deg = 10, max_pitch_deg = 35;  // downwards
+  double roll_jitter_deg = 3;
+  double video_fps = 30;
+  double video_speed = 0.6;        // metres per second along the path
+  int motion_blur_samples = 1;     // >1: average sub-frame renders along the motion
+  int supersample = 2;             // s x s rays per pixel
+  double noise_sigma = 1.5;        // sensor noise, grey levels
+  double exposure_jitter = 0.05;   // relative gain per image
+  int jpeg_quality = 92;           // 0 writes PNG
+  double scan_spacing = 0.02;      // metres between scan.ply points
+  int threads = 0;                 // 0 = all cores
+};
+
+// Presets: "demo" (small, fast, for the README), "default", "video".
+SynthConfig SynthPreset(const std::string& name);
+
+struct Box {
+  // An oriented box: centre, half sizes, yaw about +z. Everything stands upright.
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5);
+  double yaw = 0;
+  int material = 0;
+  bool cylinder = false;  // vertical cylinder inscribed in the box's x-y extent
+};
+
+struct SceneObject {
+  FurnitureClass cls;
+  double top_height = 0;         // height of the defining surface above the floor (m)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // footprint centre on the floor
+  double yaw = 0;
+  std::vector<int> boxes;        // indices into SynthScene::boxes
+};
+
+enum class MaterialKind { kWood, kTiles, kCarpet, kPlaster, kFabric, kMetal, kPaper, kPoster, kGlass };
+
+struct Material {
+  MaterialKind kind = MaterialKind::kPlaster;
+  Eigen::Vector3d color{0.8, 0.8, 0.8};   // linear RGB, 0..1
+  Eigen::Vector3d color2{0.6, 0.6, 0.6};
+  double scale = 0.1;                      // metres: plank width, tile size, pattern size
+  std::uint32_t seed = 0;
+};
+
+struct SynthCameraPose {
+  std::string name;
+  Eigen::Matrix3d R_cam_to_world = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double timestamp = 0;  // seconds (video)
+};
+
+struct SynthScene {
+  double width = 0, depth = 0, ceiling = 0;  // room spans [0, width] x [0, depth] x [0, ceiling]
+  std::vector<Material> materials;
+  int floor_material = 0, wall_material[4] = {0, 0, 0, 0}, ceiling_material = 0;
+  std::vector<Box> boxes;
+  std::vector<SceneObject> objects;
+  Camera camera;
+  std::vector<SynthCameraPose> poses;
+};
+
+// The procedural layout and camera path for a config (no rendering).
+SynthScene GenerateScene(const SynthConfig& config);
+
+// Renders one view (8-bit BGR, OpenCV layout) with the scene's camera.
+struct RenderedImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> bgr;
+};
+RenderedImage RenderView(const SynthScene& scene, const SynthConfig& config, std::size_t pose_index);
+
+// Points on the exposed surfaces of the scene at `spacing` metres (the laser-scan stand-in).
+PointCloud SampleScan(const SynthScene& scene, double spacing);
+
+// Everything to `out`: images/, truth.json, scan.ply, video.mp4 (video path). Atomic per file.
+void WriteSynthDataset(const SynthConfig& config, const std::filesystem::path& out);
+
+}  // namespace metricsfm

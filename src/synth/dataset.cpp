@@ -1,0 +1,167 @@
+// The generator's front door: presets, the scene, and the dataset on disk (images/,
+// truth.json, scan.ply, video.mp4). Each file is written under a temporary name and renamed.
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "layout.hpp"
+#include "metricsfm/error.hpp"
+#include "metricsfm/io/atomic_file.hpp"
+#include "metricsfm/io/reconstruction.hpp"
+#include "metricsfm/progress.hpp"
+
+namespace fs = std::filesystem;
+
+namespace metricsfm {
+
+const char* FurnitureClassName(FurnitureClass c) {
+  switch (c) {
+    case FurnitureClass::kDesk: return "desk";
+    case FurnitureClass::kTable: return "table";
+    case FurnitureClass::kChair: return "chair";
+    case FurnitureClass::kOfficeChair: return "office_chair";
+    case FurnitureClass::kStool: return "stool";
+    case FurnitureClass::kSofa: return "sofa";
+    case FurnitureClass::kBed: return "bed";
+    case FurnitureClass::kCounter: return "counter";
+    case FurnitureClass::kCoffeeTable: return "coffee_table";
+    case FurnitureClass::kShelf: return "shelf";
+    case FurnitureClass::kCabinet: return "cabinet";
+    case FurnitureClass::kDoor: return "door";
+    case FurnitureClass::kWindowsill: return "windowsill";
+    case FurnitureClass::kClutter: return "clutter";
+    case FurnitureClass::kPicture: return "picture";
+  }
+  return "?";
+}
+
+void FurnitureHeights::CollapseToMeans() {
+  for (HeightPrior* p : {&desk, &table, &chair, &office_chair, &stool, &sofa, &bed, &counter, &coffee_table, &door, &windowsill})
+    p->sd = 0;
+}
+
+SynthConfig SynthPreset(const std::string& name) {
+  SynthConfig c;
+  if (name == "default") return c;
+  if (name == "demo") {
+    // Small and quick: a modest room, 30 photos of 640 x 480.
+    c.min_width = 4.0;
+    c.max_width = 5.5;
+    c.num_images = 30;
+    c.width = 640;
+    c.height = 480;
+    return c;
+  }
+  if (name == "video") {
+    c.path = CapturePath::kVideo;
+    c.num_images = 150;
+    c.motion_blur_samples = 3;
+    c.supersample = 1;
+    return c;
+  }
+  if (name == "collection") {
+    c.path = CapturePath::kCollection;
+    return c;
+  }
+  throw Error(ErrorKind::kUsage, "unknown synth preset '" + name + "' (demo, default, video, collection)");
+}
+
+SynthScene GenerateScene(const SynthConfig& config) {
+  if (config.width < 16 || config.height < 16 || config.num_images < 1)
+    throw Error(ErrorKind::kUsage, "synth: image size and count must be positive");
+  if (config.min_width > config.max_width || config.min_width < 2.0)
+    throw Error(ErrorKind::kUsage, "synth: room width range must be ordered and at least 2 m");
+  synth::Rng rng(config.seed);
+  SynthScene scene;
+  synth::Rng layout_rng = rng.Fork(1), camera_rng = rng.Fork(2);
+  synth::GenerateLayout(config, layout_rng, scene);
+  synth::GenerateCameras(config, camera_rng, scene);
+  return scene;
+}
+
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+ordered_json TruthJson(const SynthConfig& cfg, const SynthScene& s, const std::string& ext) {
+  ordered_json j;
+  j["format"] = "metricsfm-synth-truth";
+  j["version"] = 1;
+  j["seed"] = cfg.seed;
+  j["units"] = "metres";
+  j["frame"] = "right-handed, z up, floor at z = 0; cameras x right, y down, z forward (COLMAP)";
+  j["path"] = cfg.path == CapturePath::kWalk ? "walk" : cfg.path == CapturePath::kVideo ? "video" : "collection";
+  j["room"] = {{"width", s.width}, {"depth", s.depth}, {"ceiling", s.ceiling}};
+  j["camera"] = {{"model", std::string(s.camera.Info().name)},
+                 {"width", s.camera.width},
+                 {"height", s.camera.height},
+                 {"params", s.camera.params}};
+  ordered_json images = ordered_json::array();
+  for (const auto& p : s.poses) {
+    const Eigen::Matrix3d R_wc = p.R_cam_to_world.transpose();
+    const Eigen::Vector4d q = RotationToQuaternion(R_wc);
+    const Eigen::Vector3d t = -R_wc * p.center;
+    ordered_json rot = ordered_json::array();
+    for (int r = 0; r < 3; ++r) rot.push_back({p.R_cam_to_world(r, 0), p.R_cam_to_world(r, 1), p.R_cam_to_world(r, 2)});
+    images.push_back({{"name", p.name + ext},
+                      {"timestamp", p.timestamp},
+                      {"camera_to_world", {{"rotation", rot}, {"translation", Vec(p.center)}}},
+                      {"colmap", {{"qvec", {q[0], q[1], q[2], q[3]}}, {"tvec", Vec(t)}}}});
+  }
+  j["images"] = images;
+  ordered_json objects = ordered_json::array();
+  for (const auto& o : s.objects) {
+    ordered_json boxes = ordered_json::array();
+    for (int b : o.boxes) {
+      const Box& box = s.boxes[static_cast<std::size_t>(b)];
+      boxes.push_back({{"center", Vec(box.center)}, {"half_size", Vec(box.half)}, {"yaw", box.yaw},
+                       {"shape", box.cylinder ? "cylinder" : "box"}});
+    }
+    objects.push_back({{"class", FurnitureClassName(o.cls)}, {"top_height", o.top_height},
+                       {"position", Vec(o.position)}, {"yaw", o.yaw}, {"parts", boxes}});
+  }
+  j["objects"] = objects;
+  return j;
+}
+
+}  // namespace
+
+void WriteSynthDataset(const SynthConfig& cfg, const fs::path& out) {
+  const SynthScene scene = GenerateScene(cfg);
+  fs::create_directories(out / "images");
+  const std::string ext = cfg.jpeg_quality > 0 ? ".jpg" : ".png";
+  std::vector<int> params;
+  if (cfg.jpeg_quality > 0) params = {cv::IMWRITE_JPEG_QUALITY, cfg.jpeg_quality};
+
+  cv::VideoWriter video;
+  const fs::path video_tmp = out / "video.tmp.mp4";
+  if (cfg.path == CapturePath::kVideo) {
+    video.open(video_tmp.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), cfg.video_fps, cv::Size(cfg.width, cfg.height));
+    if (!video.isOpened()) throw Error(ErrorKind::kInternal, video_tmp.string() + ": OpenCV cannot write MP4 video");
+  }
+  Progress progress("synth: render", scene.poses.size());
+  for (std::size_t i = 0; i < scene.poses.size(); ++i) {
+    RenderedImage img = RenderView(scene, cfg, i);
+    const cv::Mat mat(img.height, img.width, CV_8UC3, img.bgr.data());
+    std::vector<std::uint8_t> encoded;
+    if (!cv::imencode(ext, mat, encoded, params)) throw Error(ErrorKind::kInternal, "synth: image encoding failed");
+    WriteFileAtomically(out / "images" / (scene.poses[i].name + ext), [&](std::ofstream& f) {
+      f.write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(encoded.size()));
+    });
+    if (video.isOpened()) video.write(mat);
+    progress.Advance();
+  }
+  progress.Finish();
+  if (video.isOpened()) {
+    video.release();
+    fs::rename(video_tmp, out / "video.mp4");
+  }
+  WriteFileAtomically(out / "truth.json", [&](std::ofstream& f) { f << TruthJson(cfg, scene, ext).dump(1) << "\n"; }, false);
+  WritePly(SampleScan(scene, cfg.scan_spacing), out / "scan.ply");
+}
+
+}  // namespace metricsfm
