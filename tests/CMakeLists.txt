@@ -1,7 +1,7 @@
 include(GoogleTest)
 
-add_library(metricsfm_test_util STATIC test_util.cpp)
-target_link_libraries(metricsfm_test_util PUBLIC metricsfm_sfm GTest::gtest)
+add_library(metricsfm_test_util STATIC test_util.cpp sfm_fixture.cpp)
+target_link_libraries(metricsfm_test_util PUBLIC metricsfm_sfm GTest::gtest opencv_core opencv_imgcodecs opencv_features2d)
 target_compile_definitions(metricsfm_test_util PUBLIC
   METRICSFM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   METRICSFM_BINARY="$<TARGET_FILE:metricsfm>")
@@ -21,5 +21,6 @@ metricsfm_add_test(test_io SOURCES io/test_camera_models.cpp io/test_model_io.cp
 target_include_directories(test_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 metricsfm_add_test(test_sfm SOURCES sfm/test_colmap_runner.cpp sfm/test_colmap_interop.cpp
                    DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d)
+metricsfm_add_test(test_synth SOURCES synth/test_synth.cpp DEPS metricsfm_synth)
 metricsfm_add_test(test_cli SOURCES cli/test_cli.cpp)
 add_dependencies(test_cli metricsfm)

@@ -82,7 +82,7 @@ PointCloud SampleScan(const SynthScene& scene, double spacing) {
     const int self = static_cast<int>(i);
     const double c = std::cos(b.yaw), s = std::sin(b.yaw);
     const Vector3d ex(c, s, 0), ey(-s, c, 0), ez = Vector3d::UnitZ();
-    const double offset = 1.37 * self;  // as the renderer's texture offset
+    const double offset = synth::TextureOffset(scene, self);
     if (b.cylinder) {
       const double r = std::min(b.half.x(), b.half.y());
       const int na = std::max(6, static_cast<int>(std::round(2 * M_PI * r / spacing)));

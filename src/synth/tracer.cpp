@@ -1,5 +1,7 @@
 #include "tracer.hpp"
 
+#include "textures.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -104,8 +106,7 @@ bool Tracer::HitBox(int index, const Vector3d& o, const Vector3d& d, double t_ma
   const Vector3d q = o - b.center;
   const Vector3d lo(c * q.x() + s * q.y(), -s * q.x() + c * q.y(), q.z());
   const Vector3d ld(c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z());
-  // Each box gets its own texture offset, so that equal parts do not look alike.
-  const double offset = 1.37 * index;
+  const double offset = TextureOffset(scene_, index);
   Vector3d n_local;
   double t_hit = 0, u = 0, v = 0;
   if (!b.cylinder) {

@@ -2,11 +2,11 @@
 // COLMAP, and the model it writes reads back exactly in both formats.
 #include <gtest/gtest.h>
 
-#include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <regex>
 
+#include "../sfm_fixture.hpp"
 #include "../test_util.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/sfm/colmap_runner.hpp"
@@ -15,47 +15,6 @@ using namespace metricsfm;
 namespace fs = std::filesystem;
 
 namespace {
-
-// Writes OpenCV SIFT features for every image in `images` into a new database, with one
-// shared SIMPLE_RADIAL camera. Keypoints move by +0.5 px into COLMAP's pixel convention and
-// descriptors are RootSIFT scaled to 512 as COLMAP's matcher expects.
-void WriteDatabase(const fs::path& images, const fs::path& db_path, double focal) {
-  Database db(db_path);
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(images)) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  const cv::Mat first = cv::imread(files.at(0).string(), cv::IMREAD_GRAYSCALE);
-  const auto cam_id = db.WriteCamera(
-      {MakeCamera(CameraModelId::kSimpleRadial, static_cast<std::uint64_t>(first.cols),
-                  static_cast<std::uint64_t>(first.rows), focal),
-       true});
-  auto sift = cv::SIFT::create(4000);
-  db.BeginTransaction();
-  for (const auto& f : files) {
-    const cv::Mat gray = cv::imread(f.string(), cv::IMREAD_GRAYSCALE);
-    std::vector<cv::KeyPoint> kps;
-    cv::Mat desc;
-    sift->detectAndCompute(gray, cv::noArray(), kps, desc);
-    DatabaseImage im;
-    im.name = f.filename().string();
-    im.camera_id = cam_id;
-    const auto id = db.WriteImage(im);
-    Keypoints k;
-    Descriptors d;
-    for (std::size_t i = 0; i < kps.size(); ++i) {
-      k.data.insert(k.data.end(), {kps[i].pt.x + 0.5f, kps[i].pt.y + 0.5f, kps[i].size / 2.0f,
-                                   static_cast<float>(kps[i].angle * CV_PI / 180.0)});
-      cv::Mat row = desc.row(static_cast<int>(i));
-      row /= std::max(1e-12, cv::norm(row, cv::NORM_L1));
-      cv::sqrt(row, row);
-      for (int j = 0; j < 128; ++j)
-        d.data.push_back(static_cast<std::uint8_t>(std::min(255.0f, std::round(512.0f * row.at<float>(j)))));
-    }
-    db.WriteKeypoints(id, k);
-    db.WriteDescriptors(id, d);
-  }
-  db.Commit();
-}
 
 // Copies the first `n` images of a real set, reduced to `width` pixels across.
 double PrepareStrechaImages(const fs::path& src, const fs::path& dst, int n, int width) {
@@ -93,7 +52,7 @@ TEST(ColmapInterop, OurDatabaseIsMatchedAndMappedAndTheModelRoundTrips) {
   METRICSFM_REQUIRE_SHARED_DATA(strecha, "strecha_fountain_p11");
   test::TempDir ws;
   const double focal = PrepareStrechaImages(strecha / "images", ws / "images", 5, 768);
-  WriteDatabase(ws / "images", ws / "database.db", focal);
+  test::WriteSiftDatabase(ws / "images", ws / "database.db", focal);
 
   ColmapRunner colmap(ws / "log");
   colmap.Run("matching", "exhaustive_matcher",

@@ -1,0 +1,247 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
+#include <set>
+
+#include "../sfm_fixture.hpp"
+#include "../test_util.hpp"
+#include "metricsfm/error.hpp"
+#include "metricsfm/io.hpp"
+#include "metricsfm/synth.hpp"
+
+using namespace metricsfm;
+namespace fs = std::filesystem;
+
+namespace {
+
+SynthConfig Tiny(std::uint64_t seed) {
+  SynthConfig c = SynthPreset("demo");
+  c.seed = seed;
+  c.num_images = 3;
+  c.width = 160;
+  c.height = 120;
+  c.supersample = 1;
+  c.scan_spacing = 0.1;
+  return c;
+}
+
+std::string Bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+bool InsideBox(const Box& b, const Eigen::Vector3d& p, double eps) {
+  const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+  const Eigen::Vector3d q = p - b.center;
+  const Eigen::Vector3d l(c * q.x() + s * q.y(), -s * q.x() + c * q.y(), q.z());
+  return (l.cwiseAbs() - b.half).maxCoeff() < -eps;
+}
+
+}  // namespace
+
+TEST(Synth, SameSeedGivesByteIdenticalOutput) {
+  test::TempDir dir;
+  SynthConfig a = Tiny(11);
+  a.threads = 1;
+  SynthConfig b = Tiny(11);
+  b.threads = 2;  // threading must not change a byte
+  WriteSynthDataset(a, dir / "a");
+  WriteSynthDataset(b, dir / "b");
+  for (const char* f : {"truth.json", "scan.ply", "images/img_0000.jpg", "images/img_0002.jpg"})
+    EXPECT_EQ(Bytes(dir / "a" / f), Bytes(dir / "b" / f)) << f;
+}
+
+TEST(Synth, SeedsGiveDifferentLayouts) {
+  std::set<std::string> layouts;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const SynthScene s = GenerateScene(Tiny(seed));
+    std::string key = std::to_string(s.width) + "," + std::to_string(s.objects.size());
+    for (const auto& o : s.objects) key += FurnitureClassName(o.cls);
+    layouts.insert(key);
+  }
+  EXPECT_EQ(layouts.size(), 6u);
+}
+
+TEST(Synth, LayoutInvariantsOverManySeeds) {
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    SynthConfig cfg = SynthPreset("default");
+    cfg.seed = seed;
+    const SynthScene s = GenerateScene(cfg);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    EXPECT_GE(s.width, cfg.min_width);
+    EXPECT_LE(s.width, cfg.max_width);
+    EXPECT_GE(s.ceiling, cfg.min_ceiling);
+    EXPECT_LE(s.ceiling, cfg.max_ceiling);
+    int tables = 0, seats = 0;
+    for (const auto& o : s.objects) {
+      const FurnitureHeights& h = cfg.heights;
+      auto within = [&](const HeightPrior& p) {
+        EXPECT_GE(o.top_height, p.lo) << FurnitureClassName(o.cls);
+        EXPECT_LE(o.top_height, p.hi) << FurnitureClassName(o.cls);
+      };
+      switch (o.cls) {
+        case FurnitureClass::kDesk: within(h.desk); ++tables; break;
+        case FurnitureClass::kTable: within(h.table); ++tables; break;
+        case FurnitureClass::kChair: within(h.chair); ++seats; break;
+        case FurnitureClass::kOfficeChair: within(h.office_chair); ++seats; break;
+        case FurnitureClass::kCounter: within(h.counter); break;
+        case FurnitureClass::kDoor: within(h.door); break;
+        case FurnitureClass::kSofa: within(h.sofa); break;
+        default: break;
+      }
+      // The defining surface is the top of one of the object's parts.
+      bool found = false;
+      for (int b : o.boxes) {
+        const Box& box = s.boxes[static_cast<std::size_t>(b)];
+        found = found || std::abs(box.center.z() + box.half.z() - o.top_height) < 1e-9;
+      }
+      EXPECT_TRUE(found) << FurnitureClassName(o.cls) << " has no part whose top is at " << o.top_height;
+    }
+    EXPECT_GE(tables, 1);
+    EXPECT_GE(seats, 1);
+    for (const auto& b : s.boxes) {
+      EXPECT_GE(b.center.z() - b.half.z(), -1e-9);
+      EXPECT_LE(b.center.z() + b.half.z(), s.ceiling + 1e-9);
+    }
+    for (const auto& p : s.poses) {
+      EXPECT_GE(p.center.z(), cfg.min_camera_height - 1e-9);
+      EXPECT_LE(p.center.z(), cfg.max_camera_height + 1e-9);
+      const double pitch = std::asin(-p.R_cam_to_world.col(2).z()) * 180 / M_PI;
+      EXPECT_GE(pitch, cfg.min_pitch_deg - 1e-6);
+      EXPECT_LE(pitch, cfg.max_pitch_deg + 1e-6);
+      EXPECT_NEAR(p.R_cam_to_world.determinant(), 1.0, 1e-9) << "right-handed camera";
+      for (const auto& b : s.boxes) {
+        EXPECT_FALSE(InsideBox(b, p.center, 0.0)) << p.name << " inside furniture";
+      }
+    }
+  }
+}
+
+TEST(Synth, ExactHeightsPutEveryClassAtItsMean) {
+  SynthConfig cfg = SynthPreset("default");
+  cfg.heights.CollapseToMeans();
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    cfg.seed = seed;
+    for (const auto& o : GenerateScene(cfg).objects) {
+      if (o.cls == FurnitureClass::kDesk) {
+        EXPECT_DOUBLE_EQ(o.top_height, cfg.heights.desk.mean);
+      } else if (o.cls == FurnitureClass::kChair) {
+        EXPECT_DOUBLE_EQ(o.top_height, cfg.heights.chair.mean);
+      } else if (o.cls == FurnitureClass::kDoor) {
+        EXPECT_DOUBLE_EQ(o.top_height, cfg.heights.door.mean);
+      }
+    }
+  }
+}
+
+TEST(Synth, TruthJsonAgreesWithTheScene) {
+  test::TempDir dir;
+  const SynthConfig cfg = Tiny(5);
+  WriteSynthDataset(cfg, dir.path());
+  const SynthScene scene = GenerateScene(cfg);
+  std::ifstream in(dir / "truth.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["format"], "metricsfm-synth-truth");
+  EXPECT_EQ(j["camera"]["model"], "SIMPLE_RADIAL");
+  ASSERT_EQ(j["images"].size(), scene.poses.size());
+  for (std::size_t i = 0; i < scene.poses.size(); ++i) {
+    const auto& im = j["images"][i];
+    EXPECT_TRUE(fs::exists(dir / "images" / im["name"].get<std::string>()));
+    // The COLMAP pose is the inverse of the camera-to-world pose.
+    Image colmap;
+    for (int k = 0; k < 4; ++k) colmap.qvec[k] = im["colmap"]["qvec"][k];
+    for (int k = 0; k < 3; ++k) colmap.tvec[k] = im["colmap"]["tvec"][k];
+    EXPECT_LT((colmap.ProjectionCenter() - scene.poses[i].center).norm(), 1e-9);
+    EXPECT_LT((colmap.RotationWorldToCamera().transpose() - scene.poses[i].R_cam_to_world).norm(), 1e-9);
+  }
+  ASSERT_EQ(j["objects"].size(), scene.objects.size());
+  EXPECT_DOUBLE_EQ(j["objects"][0]["top_height"].get<double>(), scene.objects[0].top_height);
+}
+
+TEST(Synth, ScanPointsLieOnExposedSurfaces) {
+  SynthConfig cfg = Tiny(8);
+  const SynthScene s = GenerateScene(cfg);
+  const PointCloud scan = SampleScan(s, 0.05);
+  ASSERT_GT(scan.size(), 1000u);
+  ASSERT_TRUE(scan.has_normals());
+  std::size_t floor = 0;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const Eigen::Vector3d p = scan.positions[i].cast<double>();
+    // Never inside a solid (a point on a part's own face is on its boundary, not inside).
+    for (const auto& b : s.boxes) {
+      if (!b.cylinder) {
+        ASSERT_FALSE(InsideBox(b, p, 1e-4)) << "scan point " << i << " inside furniture";
+      }
+    }
+    ASSERT_GE(p.z(), -1e-4);
+    ASSERT_LE(p.z(), s.ceiling + 1e-4);
+    if (std::abs(p.z()) < 1e-6) ++floor;
+  }
+  // The floor shows at its area less what furniture covers: at least a third of the points of a bare floor.
+  EXPECT_GT(static_cast<double>(floor), s.width * s.depth / (0.05 * 0.05) / 3);
+  EXPECT_LT(static_cast<double>(floor), s.width * s.depth / (0.05 * 0.05) * 1.01);
+}
+
+TEST(Synth, VideoPathWritesAnMp4WithTimestamps) {
+  test::TempDir dir;
+  SynthConfig cfg = Tiny(3);
+  cfg.path = CapturePath::kVideo;
+  cfg.num_images = 12;
+  cfg.motion_blur_samples = 2;
+  WriteSynthDataset(cfg, dir.path());
+  cv::VideoCapture video((dir / "video.mp4").string());
+  ASSERT_TRUE(video.isOpened());
+  int frames = 0;
+  cv::Mat f;
+  while (video.read(f)) ++frames;
+  EXPECT_EQ(frames, 12);
+  const SynthScene s = GenerateScene(cfg);
+  for (std::size_t i = 1; i < s.poses.size(); ++i) {
+    EXPECT_NEAR(s.poses[i].timestamp - s.poses[i - 1].timestamp, 1.0 / cfg.video_fps, 1e-12);
+    // Walking speed: the step between frames is speed / fps, give or take the path's wobble.
+    EXPECT_NEAR((s.poses[i].center - s.poses[i - 1].center).head<2>().norm(), cfg.video_speed / cfg.video_fps, 0.012);
+  }
+}
+
+TEST(Synth, BadConfigIsAUsageError) {
+  SynthConfig c = Tiny(1);
+  c.min_width = 6;
+  c.max_width = 4;
+  try {
+    GenerateScene(c);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+  }
+  EXPECT_THROW(SynthPreset("nope"), Error);
+}
+
+// Images and truth agree, handedness included: COLMAP reconstructs a generated room and its
+// camera centres map onto the true ones by one similarity.
+TEST(Synth, ColmapReconstructsAGeneratedRoomAndMatchesTheTruth) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir ws;
+  SynthConfig cfg = SynthPreset("demo");  // 30 images of 640 x 480
+  cfg.seed = 2;
+  WriteSynthDataset(cfg, ws / "scene");
+  const SynthScene truth = GenerateScene(cfg);
+  test::WriteSiftDatabase(ws / "scene" / "images", ws / "database.db", truth.camera.MeanFocalLength(), 2500);
+  const ColmapRunner colmap(ws / "log");
+  const Reconstruction model = test::MatchAndMap(colmap, ws.path(), ws / "scene" / "images", true);
+
+  EXPECT_EQ(model.images.size(), truth.poses.size()) << "every image registers";
+  EXPECT_LT(model.MeanReprojectionError(), 1.0);
+  std::map<std::string, Eigen::Vector3d> est, gt;
+  for (const auto& [id, im] : model.images) est[im.name] = im.ProjectionCenter();
+  double path = 0;
+  for (std::size_t i = 0; i < truth.poses.size(); ++i) {
+    gt[truth.poses[i].name + ".jpg"] = truth.poses[i].center;
+    if (i > 0) path += (truth.poses[i].center - truth.poses[i - 1].center).norm();
+  }
+  const auto fit = test::FitSimilarity(est, gt);
+  std::printf("[ synth sfm ] %zu/%zu registered, reprojection %.3f px, centre RMS %.4f m = %.3f %% of the %.2f m path\n",
+              model.images.size(), truth.poses.size(), model.MeanReprojectionError(), fit.rms, 100 * fit.rms / path, path);
+  EXPECT_LT(fit.rms, 0.005 * path);
+}
