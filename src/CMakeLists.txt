@@ -3,13 +3,16 @@ metricsfm_add_stage(common SOURCES common/error.cpp common/progress.cpp)
 
 metricsfm_add_stage(io
   SOURCES io/atomic_file.cpp io/camera_models.cpp io/reconstruction.cpp io/model_binary.cpp
-          io/model_text.cpp io/database.cpp io/ply.cpp io/point_cloud.cpp io/pcd.cpp io/pcd_read.cpp
-  DEPS metricsfm_common Eigen3::Eigen SQLite::SQLite3)
+          io/model_text.cpp io/database.cpp io/ply.cpp io/point_cloud.cpp io/pcd.cpp io/pcd_read.cpp io/workspace.cpp
+  DEPS metricsfm_common Eigen3::Eigen SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # PCL is only needed by pcd.cpp; keep its include paths off the rest of the tree.
 target_include_directories(metricsfm_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(metricsfm_io PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
-metricsfm_add_stage(sfm SOURCES sfm/colmap_runner.cpp DEPS metricsfm_io)
+metricsfm_add_stage(ingest SOURCES ingest/images.cpp DEPS metricsfm_io opencv_core opencv_imgcodecs exiv2lib)
+metricsfm_add_stage(features SOURCES features/sift.cpp
+  DEPS metricsfm_io opencv_core opencv_imgcodecs opencv_imgproc opencv_features2d Threads::Threads)
+metricsfm_add_stage(sfm SOURCES sfm/colmap_runner.cpp sfm/reconstruct.cpp DEPS metricsfm_io metricsfm_ingest metricsfm_features)
 
 metricsfm_add_stage(synth
   SOURCES synth/layout.cpp synth/camera_path.cpp synth/textures.cpp synth/tracer.cpp synth/render.cpp

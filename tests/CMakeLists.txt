@@ -19,8 +19,10 @@ metricsfm_add_test(test_common SOURCES common/test_progress.cpp)
 metricsfm_add_test(test_io SOURCES io/test_camera_models.cpp io/test_model_io.cpp io/test_database.cpp
                                io/test_point_cloud.cpp DEPS ${PCL_IO_LIBRARIES})
 target_include_directories(test_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-metricsfm_add_test(test_sfm SOURCES sfm/test_colmap_runner.cpp sfm/test_colmap_interop.cpp
-                   DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d)
+metricsfm_add_test(test_ingest SOURCES ingest/test_ingest.cpp DEPS metricsfm_ingest opencv_imgproc)
+metricsfm_add_test(test_features SOURCES features/test_features.cpp DEPS metricsfm_features opencv_imgproc)
+metricsfm_add_test(test_sfm SOURCES sfm/test_colmap_runner.cpp sfm/test_colmap_interop.cpp sfm/test_reconstruct.cpp
+                   DEPS metricsfm_synth opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d)
 metricsfm_add_test(test_synth SOURCES synth/test_synth.cpp DEPS metricsfm_synth)
 metricsfm_add_test(test_cli SOURCES cli/test_cli.cpp)
 add_dependencies(test_cli metricsfm)

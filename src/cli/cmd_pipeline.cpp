@@ -3,8 +3,11 @@
 // plainly which stages this build lacks (exit code 6, docs/cli.md).
 #include <filesystem>
 
+#include <cstdio>
+
 #include "commands.hpp"
 #include "metricsfm/error.hpp"
+#include "metricsfm/sfm/reconstruct.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,6 +24,11 @@ struct InputOptions {
   std::string images;
   std::string video;
   bool recursive = false;
+  bool force = false;
+  std::string matcher = "auto";
+  int max_features = 8192;
+  double contrast = 0.02;
+  bool plain_sift = false;
 };
 
 void AddInputs(CLI::App* cmd, InputOptions& in) {
@@ -28,6 +36,39 @@ void AddInputs(CLI::App* cmd, InputOptions& in) {
   auto* video = cmd->add_option("--video", in.video, "Video file (MP4, MOV, ...)");
   images->excludes(video);
   cmd->add_flag("--recursive", in.recursive, "Look for images in subfolders too");
+  cmd->add_flag("--force", in.force, "Redo stages whose outputs exist; replace a workspace of another scene");
+  cmd->add_option("--matcher", in.matcher, "Image pairs: auto, exhaustive or sequential (ordered captures)")
+      ->check(CLI::IsMember({"auto", "exhaustive", "sequential"}))
+      ->capture_default_str();
+  cmd->add_option("--max-features", in.max_features, "SIFT features per image")->check(CLI::Range(100, 100000))->capture_default_str();
+  cmd->add_flag("--plain-sift", in.plain_sift, "L2-normalised SIFT instead of RootSIFT");
+  cmd->add_option("--sift-contrast", in.contrast, "SIFT contrast threshold (lower finds more features on faint texture)")
+      ->check(CLI::Range(0.001, 0.2))
+      ->capture_default_str();
+}
+
+// The sparse half of the reconstruction, shared by run and reconstruct; prints its summary.
+void RunSparse(const InputOptions& in, const GlobalOptions& g) {
+  if (!in.video.empty()) StagesNotBuilt("reconstruct --video", "video ingest (issue #4)");
+  ReconstructOptions opt;
+  opt.images = in.images;
+  opt.ingest.recursive = in.recursive;
+  opt.force = in.force;
+  opt.matcher = in.matcher == "exhaustive" ? MatcherKind::kExhaustive
+                : in.matcher == "sequential" ? MatcherKind::kSequential : MatcherKind::kAuto;
+  opt.features.max_features = in.max_features;
+  opt.features.root_sift = !in.plain_sift;
+  opt.features.contrast_threshold = in.contrast;
+  opt.threads = g.threads;
+  opt.colmap = g.colmap;
+  opt.verbose = g.verbose;
+  Workspace ws(g.workspace);
+  const ReconstructSummary s = ReconstructSparse(opt, ws);
+  std::string skipped;
+  for (const auto& st : s.stages_skipped) skipped += (skipped.empty() ? "" : ", ") + st;
+  std::printf("sparse: %zu of %zu images registered, %zu points, mean reprojection error %.3f px -> %s\n", s.registered,
+              s.images, s.points, s.mean_reprojection_error, ws.sparse_model().c_str());
+  if (!skipped.empty()) std::printf("resumed: %s already done (use --force to redo)\n", skipped.c_str());
 }
 
 void CheckInputs(const InputOptions& in, const GlobalOptions& g) {
@@ -38,7 +79,7 @@ void CheckInputs(const InputOptions& in, const GlobalOptions& g) {
   if (!in.video.empty() && !fs::is_regular_file(in.video)) ThrowBadInput(in.video, "", "no such video file");
 }
 
-constexpr const char* kReconstructStages = "ingest, features, matching, mapping, dense (issue #4)";
+constexpr const char* kReconstructStages = "dense (issue #4)";
 constexpr const char* kScaleStages = "align, segment (issue #5), scale, refine (issue #6)";
 
 }  // namespace
@@ -53,6 +94,7 @@ void AddRun(CLI::App& app, GlobalOptions& g) {
   cmd->add_option("--priors", *priors, "Furniture priors table (JSON) to use instead of the bundled one");
   cmd->callback([in, &g] {
     CheckInputs(*in, g);
+    RunSparse(*in, g);
     StagesNotBuilt("run", std::string(kReconstructStages) + "; " + kScaleStages);
   });
 }
@@ -61,14 +103,13 @@ void AddReconstruct(CLI::App& app, GlobalOptions& g) {
   auto* cmd = app.add_subcommand("reconstruct", "Photos or video to a sparse and dense model of arbitrary scale");
   auto in = std::make_shared<InputOptions>();
   auto backend = std::make_shared<std::string>("auto");
-  auto force = std::make_shared<bool>(false);
   AddInputs(cmd, *in);
   cmd->add_option("--dense-backend", *backend, "Dense stereo: auto, cpu or colmap (CUDA builds)")
       ->check(CLI::IsMember({"auto", "cpu", "colmap"}))
       ->capture_default_str();
-  cmd->add_flag("--force", *force, "Redo stages whose outputs exist");
   cmd->callback([in, &g] {
     CheckInputs(*in, g);
+    RunSparse(*in, g);
     StagesNotBuilt("reconstruct", kReconstructStages);
   });
 }

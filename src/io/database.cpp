@@ -140,6 +140,9 @@ sqlite3_stmt* Database::Prepare(const std::string& sql) const {
 void Database::BeginTransaction() {
   if (sqlite3_exec(db_, "BEGIN TRANSACTION", nullptr, nullptr, nullptr) != SQLITE_OK) Fail("BEGIN");
 }
+void Database::Rollback() {
+  if (sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr) != SQLITE_OK) Fail("ROLLBACK");
+}
 void Database::Commit() {
   if (sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) Fail("COMMIT");
 }

@@ -333,6 +333,28 @@ class Builder {
     Part({-pw / 2, 0.0, zc - ph / 2}, {pw / 2, 0.008, zc + ph / 2}, m);
   }
 
+  void WallDetails() {
+    const int board = RandomWood();
+    const double h = rng_.Uniform(0.06, 0.12);
+    for (int w = 0; w < 4; ++w) {
+      Vector2d c;
+      double yaw;
+      WallPlace(w, WallLength(w) / 2, 0.0, c, yaw);
+      Begin(FurnitureClass::kClutter, c, yaw, h);
+      Part({-WallLength(w) / 2 + 0.015, 0.0, 0}, {WallLength(w) / 2 - 0.015, 0.015, h}, board);
+      const int sockets = rng_.UniformInt(1, 3);
+      const int plate = AddMaterial(MaterialKind::kPlaster, Rgb(0.97, 0.97, 0.95), Vector3d::Zero(), 0.1);
+      for (int k = 0; k < sockets; ++k) {
+        const double along = rng_.Uniform(0.3, WallLength(w) - 0.3);
+        const double z = rng_.Chance(0.6) ? rng_.Uniform(0.25, 0.35) : rng_.Uniform(1.0, 1.15);
+        WallPlace(w, along, 0.0, c, yaw);
+        Begin(FurnitureClass::kClutter, c, yaw, z + 0.04);
+        Part({-0.04, 0.0, z - 0.04}, {0.04, 0.012, z + 0.04}, plate);
+        Part({-0.012, 0.012, z - 0.012}, {0.012, 0.016, z + 0.012}, Metal());
+      }
+    }
+  }
+
   // --- Groups. ---
 
   bool DeskSet() {
@@ -507,6 +529,10 @@ void GenerateLayout(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
   }
   s.ceiling_material = b.AddMaterial(MaterialKind::kPlaster, Vector3d::Constant(0.93), Vector3d::Zero(), 0.1);
 
+  // Skirting boards along every wall and a few sockets and switches: the small details on
+  // otherwise bare walls that a real room has.
+  if (cfg.distractors) b.WallDetails();
+
   // Doors and windows first: they fix what may stand against the walls.
   const int doors = rng.UniformInt(1, 2);
   for (int i = 0, tries = 0; i < doors && tries < 20; ++tries)
@@ -536,7 +562,9 @@ void GenerateLayout(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
   if (cfg.distractors) {
     const int storage = rng.UniformInt(1, 3);
     for (int i = 0; i < storage; ++i) b.ShelfOrCabinet();
-    const int posters = rng.UniformInt(2, 5);
+    // Pictures: one try on every wall, then a few more anywhere.
+    for (int w = 0; w < 4; ++w) b.Poster(w);
+    const int posters = rng.UniformInt(1, 4);
     for (int i = 0; i < posters; ++i) b.Poster(rng.UniformInt(0, 3));
   }
 }

@@ -29,37 +29,48 @@ Eigen::Vector3d Wood(const Material& m, double u, double v) {
   return c;
 }
 
+// Tiles: each tile its own tone and marbling, so the grid is not one repeated pattern.
 Eigen::Vector3d Tiles(const Material& m, double u, double v) {
   const double tu = std::floor(u / m.scale), tv = std::floor(v / m.scale);
   const double fu = u / m.scale - tu, fv = v / m.scale - tv;
-  const double grout = 0.03;
-  if (fu < grout || fv < grout) return m.color2 * 0.6;
-  const double tone = Hash3(static_cast<std::int64_t>(tu), static_cast<std::int64_t>(tv), 3, m.seed);
+  const double grout = 0.025;
+  if (fu < grout || fv < grout) return m.color2 * 0.55;
+  const auto iu = static_cast<std::int64_t>(tu), iv = static_cast<std::int64_t>(tv);
+  const double tone = Hash3(iu, iv, 3, m.seed);
   const double speckle = Fbm(u * 40, v * 40, 3, m.seed);
-  const double veins = Fbm(u * 6 + 100 * tone, v * 6, 4, m.seed + 9);
-  return m.color * (0.82 + 0.14 * tone + 0.12 * speckle) * (0.9 + 0.2 * std::abs(veins - 0.5));
+  const double veins = Fbm(u * 5 + 37 * tone, v * 5 - 11 * tone, 5, m.seed + 9);
+  const double vein = std::abs(veins - 0.5) < 0.03 ? 0.75 : 1.0;  // thin dark veins
+  return m.color * (0.78 + 0.2 * tone + 0.12 * speckle) * vein;
 }
 
+// Carpet: a woven fleck (visible from a few metres, unlike single fibres) over broad mottling.
 Eigen::Vector3d Carpet(const Material& m, double u, double v) {
-  const double fine = Hash3(static_cast<std::int64_t>(std::floor(u * 400)), static_cast<std::int64_t>(std::floor(v * 400)), 4, m.seed);
+  const double fleck = Fbm(u * 60, v * 60, 2, m.seed + 3);
+  const double fine = Hash3(static_cast<std::int64_t>(std::floor(u * 300)), static_cast<std::int64_t>(std::floor(v * 300)), 4, m.seed);
   const double mottle = Fbm(u * 4, v * 4, 5, m.seed);
-  return Mix(m.color, m.color2, mottle) * (0.8 + 0.25 * fine);
+  return Mix(m.color, m.color2, mottle) * (0.7 + 0.45 * fleck + 0.1 * fine);
 }
 
 // Painted plaster: almost uniform, a faint low-contrast texture.
 Eigen::Vector3d Plaster(const Material& m, double u, double v) {
-  const double n = Fbm(u * 2.5, v * 2.5, 5, m.seed);
-  return m.color * (0.94 + 0.08 * n);
+  const double n = Fbm(u * 2.5, v * 2.5, 6, m.seed);
+  return m.color * (0.92 + 0.12 * n);
 }
 
+// Upholstery: a coarse weave, blotches a few centimetres across, darker seams every 40 cm.
 Eigen::Vector3d Fabric(const Material& m, double u, double v) {
-  const double weave = 0.5 + 0.25 * (std::sin(u * 900) + std::sin(v * 900));
-  const double mottle = Fbm(u * 8, v * 8, 4, m.seed);
-  return Mix(m.color, m.color2, mottle * 0.6) * (0.85 + 0.15 * weave);
+  const double weave = Fbm(u * 80, v * 80, 2, m.seed + 1);
+  const double blotch = Fbm(u * 15, v * 15, 3, m.seed);
+  const double fu = u / 0.4 - std::floor(u / 0.4), fv = v / 0.4 - std::floor(v / 0.4);
+  const double seam = (fu < 0.015 || fv < 0.015) ? 0.7 : 1.0;
+  return Mix(m.color, m.color2, blotch) * (0.7 + 0.5 * weave) * seam;
 }
 
+// Brushed or painted metal: streaks along u, scuffs.
 Eigen::Vector3d Metal(const Material& m, double u, double v) {
-  return m.color * (0.85 + 0.15 * Fbm(u * 30, v * 3, 3, m.seed));
+  const double streak = Fbm(u * 8, v * 120, 3, m.seed);
+  const double scuff = Fbm(u * 25, v * 25, 3, m.seed + 5);
+  return m.color * (0.7 + 0.35 * streak + 0.2 * (scuff > 0.62 ? 1.0 : 0.0));
 }
 
 // Book spines, labels, boxes: bands of saturated colours with "print".

@@ -6,30 +6,29 @@
 #include <opencv2/imgproc.hpp>
 #include <regex>
 
-#include "../sfm_fixture.hpp"
 #include "../test_util.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/sfm/colmap_runner.hpp"
+#include "metricsfm/sfm/reconstruct.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;
 
 namespace {
 
-// Copies the first `n` images of a real set, reduced to `width` pixels across.
-double PrepareStrechaImages(const fs::path& src, const fs::path& dst, int n, int width) {
+// Copies the first `n` images of a real set, reduced to `width` pixels across (no EXIF: the
+// default focal prior of 1.2 x width, which COLMAP refines).
+void PrepareStrechaImages(const fs::path& src, const fs::path& dst, int n, int width) {
   fs::create_directories(dst);
-  double scale = 1;
   for (int i = 0; i < n; ++i) {
     char name[16];
     std::snprintf(name, sizeof name, "%04d.jpg", i);
     const cv::Mat img = cv::imread((src / name).string());
-    scale = static_cast<double>(width) / img.cols;
+    const double scale = static_cast<double>(width) / img.cols;
     cv::Mat small;
     cv::resize(img, small, cv::Size(), scale, scale, cv::INTER_AREA);
     cv::imwrite((dst / (std::string(name, 4) + ".png")).string(), small);
   }
-  return 2759.48 * scale;  // fx of the fountain's K.txt
 }
 
 std::map<std::string, long> AnalyzerCounts(const ColmapRunner& colmap, const fs::path& model, const fs::path& ws) {
@@ -51,22 +50,21 @@ TEST(ColmapInterop, OurDatabaseIsMatchedAndMappedAndTheModelRoundTrips) {
   METRICSFM_REQUIRE_COLMAP();
   METRICSFM_REQUIRE_SHARED_DATA(strecha, "strecha_fountain_p11");
   test::TempDir ws;
-  const double focal = PrepareStrechaImages(strecha / "images", ws / "images", 5, 768);
-  test::WriteSiftDatabase(ws / "images", ws / "database.db", focal);
-
-  ColmapRunner colmap(ws / "log");
-  colmap.Run("matching", "exhaustive_matcher",
-             {"--database_path", (ws / "database.db").string(), "--SiftMatching.use_gpu", "0"});
+  PrepareStrechaImages(strecha / "images", ws / "images", 5, 768);
+  // Our ingest and OpenCV features write the database; COLMAP's matcher and mapper read it.
+  ReconstructOptions opt;
+  opt.images = ws / "images";
+  opt.matcher = MatcherKind::kExhaustive;
+  Workspace workspace(ws.path());
+  ReconstructSparse(opt, workspace);
   {
     Database db(ws / "database.db");
+    EXPECT_EQ(db.NumRows("keypoints"), 5u);
     EXPECT_EQ(db.NumRows("matches"), 10u) << "5 images, 10 pairs";
     EXPECT_GE(db.NumRows("two_view_geometries"), 4u);
   }
-  fs::create_directories(ws / "sparse");
-  colmap.Run("mapping", "mapper",
-             {"--database_path", (ws / "database.db").string(), "--image_path", (ws / "images").string(),
-              "--output_path", (ws / "sparse").string()});
   ASSERT_TRUE(HasModel(ws / "sparse" / "0"));
+  const ColmapRunner colmap(ws / "log");
 
   // Our .bin reader equals COLMAP's own .txt conversion of the same model.
   const Reconstruction bin = ReadModel(ws / "sparse" / "0", ModelFormat::kBinary);

@@ -9,6 +9,7 @@
 #include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
+#include "metricsfm/sfm/reconstruct.hpp"
 #include "metricsfm/synth.hpp"
 
 using namespace metricsfm;
@@ -227,9 +228,11 @@ TEST(Synth, ColmapReconstructsAGeneratedRoomAndMatchesTheTruth) {
   cfg.seed = 2;
   WriteSynthDataset(cfg, ws / "scene");
   const SynthScene truth = GenerateScene(cfg);
-  test::WriteSiftDatabase(ws / "scene" / "images", ws / "database.db", truth.camera.MeanFocalLength(), 2500);
-  const ColmapRunner colmap(ws / "log");
-  const Reconstruction model = test::MatchAndMap(colmap, ws.path(), ws / "scene" / "images", true);
+  ReconstructOptions opt;
+  opt.images = ws / "scene" / "images";
+  Workspace workspace(ws / "ws");
+  ReconstructSparse(opt, workspace);
+  const Reconstruction model = ReadModel(workspace.sparse_model());
 
   EXPECT_EQ(model.images.size(), truth.poses.size()) << "every image registers";
   EXPECT_LT(model.MeanReprojectionError(), 1.0);

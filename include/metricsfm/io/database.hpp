@@ -89,6 +89,7 @@ class Database {
   // Transactions batch many writes into one fsync.
   void BeginTransaction();
   void Commit();
+  void Rollback();
 
   // Cameras. camera_id 0 asks SQLite for a new id, which is returned.
   std::uint32_t WriteCamera(const DatabaseCamera& camera);

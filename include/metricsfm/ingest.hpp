@@ -1,0 +1,57 @@
+// The ingest stage: a folder of photos (or, later, a video) becomes a list of images with
+// camera priors. Images are grouped into cameras by make, model and size; EXIF gives the focal
+// length where it can.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "metricsfm/io/camera_models.hpp"
+
+namespace metricsfm {
+
+struct IngestOptions {
+  bool recursive = false;
+};
+
+struct InputImage {
+  std::string name;             // path relative to the image folder, '/'-separated (COLMAP's image name)
+  std::filesystem::path path;   // absolute path
+  int width = 0, height = 0;    // stored pixel size (before EXIF orientation)
+  std::string make, model;      // EXIF camera make and model, empty when absent
+  int orientation = 1;          // EXIF orientation tag (1 = upright), for the gravity prior
+  double focal_px = 0;          // focal length prior in pixels
+  bool focal_from_exif = false; // true when focal_px came from EXIF rather than the default
+  std::uint32_t camera = 0;     // index into IngestResult::cameras, from 1
+};
+
+struct CameraGroup {
+  std::uint32_t id = 0;
+  std::string make, model;
+  Camera camera;                // SIMPLE_RADIAL from the prior
+  bool prior_focal_length = false;
+};
+
+struct IngestResult {
+  std::vector<InputImage> images;       // sorted by name
+  std::vector<CameraGroup> cameras;
+  std::vector<std::string> warnings;    // skipped files, each naming the file and why
+};
+
+// Lists and checks the images under `dir`. Non-images are skipped with a warning, corrupt images
+// are skipped and named. Throws kBadInput when the folder is missing or holds fewer than two
+// readable images.
+IngestResult IngestImages(const std::filesystem::path& dir, const IngestOptions& options = {});
+
+// The focal length in pixels that EXIF implies for an image of `width` x `height`, or 0:
+// from FocalLengthIn35mmFilm, else FocalLength with the focal-plane resolution.
+struct ExifFocal {
+  double focal_mm = 0, focal_35mm = 0;
+  double plane_x_res = 0;   // pixels per unit on the sensor
+  int plane_unit = 2;       // 2 = inch, 3 = cm, 4 = mm (EXIF FocalPlaneResolutionUnit)
+  int plane_width = 0;      // image width the resolution refers to (0 = the image's own)
+};
+double FocalFromExif(const ExifFocal& exif, int width, int height);
+
+}  // namespace metricsfm

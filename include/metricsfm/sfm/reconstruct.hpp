@@ -1,0 +1,42 @@
+// The reconstruction controller: ingest, features, matching and mapping into a workspace, each
+// stage skipped when its outputs exist for the same inputs and options (resume), each timed in
+// WS/report.json.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "metricsfm/features.hpp"
+#include "metricsfm/ingest.hpp"
+#include "metricsfm/io/workspace.hpp"
+
+namespace metricsfm {
+
+enum class MatcherKind { kAuto, kExhaustive, kSequential };
+
+struct ReconstructOptions {
+  std::filesystem::path images;     // folder of photos
+  IngestOptions ingest;
+  FeatureOptions features;
+  MatcherKind matcher = MatcherKind::kAuto;
+  int sequential_overlap = 10;
+  std::size_t exhaustive_limit = 80;  // auto: exhaustive up to this many images, sequential beyond
+  bool force = false;                  // redo every stage
+  int threads = 0;
+  std::string colmap;                  // explicit binary, else $METRICSFM_COLMAP, else PATH
+  bool verbose = false;
+};
+
+struct ReconstructSummary {
+  std::size_t images = 0, registered = 0, points = 0, models = 0;
+  double mean_reprojection_error = 0;
+  std::vector<std::string> stages_run, stages_skipped, warnings;
+};
+
+// Produces WS/database.db and WS/sparse/0 (the largest model). Throws kReconstructionFailed
+// when mapping registers fewer than three images, kBadInput for unusable input or a workspace
+// that holds another scene (unless force).
+ReconstructSummary ReconstructSparse(const ReconstructOptions& options, Workspace& ws);
+
+}  // namespace metricsfm

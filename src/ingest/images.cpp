@@ -1,0 +1,134 @@
+// Photos to InputImages. Pixels are kept as stored (EXIF orientation is recorded, not applied),
+// because COLMAP reads the stored layout too and every stage must agree on pixel coordinates.
+#include <exiv2/exiv2.hpp>
+
+#include <algorithm>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+
+#include "metricsfm/error.hpp"
+#include "metricsfm/ingest.hpp"
+
+namespace fs = std::filesystem;
+
+namespace metricsfm {
+
+double FocalFromExif(const ExifFocal& e, int width, int height) {
+  const double long_side = std::max(width, height);
+  if (e.focal_35mm > 0) return e.focal_35mm / 36.0 * long_side;  // 35 mm film is 36 mm wide
+  if (e.focal_mm > 0 && e.plane_x_res > 0) {
+    const double mm_per_unit = e.plane_unit == 3 ? 10.0 : e.plane_unit == 4 ? 1.0 : 25.4;
+    const double pixels_per_mm = e.plane_x_res / mm_per_unit;
+    // The resolution refers to the full sensor image; scale when this image is smaller.
+    const double ref = e.plane_width > 0 ? static_cast<double>(e.plane_width) : static_cast<double>(width);
+    return e.focal_mm * pixels_per_mm * (static_cast<double>(width) / ref);
+  }
+  return 0;
+}
+
+namespace {
+
+bool IsImageExtension(std::string ext) {
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".jpg" || ext == ".jpeg" || ext == ".png" || ext == ".tif" || ext == ".tiff";
+}
+
+double Rational(const Exiv2::ExifData& exif, const char* key) {
+  const auto it = exif.findKey(Exiv2::ExifKey(key));
+  if (it == exif.end() || it->count() == 0) return 0;
+  const double v = it->toFloat(0);
+  return std::isfinite(v) && v > 0 ? v : 0;
+}
+
+std::string Text(const Exiv2::ExifData& exif, const char* key) {
+  const auto it = exif.findKey(Exiv2::ExifKey(key));
+  if (it == exif.end()) return "";
+  std::string s = it->toString();
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
+  return s;
+}
+
+// EXIF fields of one file; an image without EXIF (PNG, stripped JPEG) gives defaults.
+void ReadExif(const fs::path& path, InputImage& im) {
+  try {
+    auto image = Exiv2::ImageFactory::open(path.string());
+    image->readMetadata();
+    const Exiv2::ExifData& exif = image->exifData();
+    if (exif.empty()) return;
+    im.make = Text(exif, "Exif.Image.Make");
+    im.model = Text(exif, "Exif.Image.Model");
+    const double orientation = Rational(exif, "Exif.Image.Orientation");
+    if (orientation >= 1 && orientation <= 8) im.orientation = static_cast<int>(orientation);
+    ExifFocal f;
+    f.focal_mm = Rational(exif, "Exif.Photo.FocalLength");
+    f.focal_35mm = Rational(exif, "Exif.Photo.FocalLengthIn35mmFilm");
+    f.plane_x_res = Rational(exif, "Exif.Photo.FocalPlaneXResolution");
+    const double unit = Rational(exif, "Exif.Photo.FocalPlaneResolutionUnit");
+    if (unit > 0) f.plane_unit = static_cast<int>(unit);
+    f.plane_width = static_cast<int>(Rational(exif, "Exif.Photo.PixelXDimension"));
+    im.focal_px = FocalFromExif(f, im.width, im.height);
+    im.focal_from_exif = im.focal_px > 0;
+  } catch (const Exiv2::Error&) {
+    // Unreadable metadata is not fatal: the pixels decide whether the image is usable.
+  }
+}
+
+}  // namespace
+
+IngestResult IngestImages(const fs::path& dir, const IngestOptions& options) {
+  if (!fs::is_directory(dir)) ThrowBadInput(dir.string(), "", "not a folder of images");
+  Exiv2::LogMsg::setLevel(Exiv2::LogMsg::mute);
+  IngestResult result;
+  std::vector<fs::path> files;
+  auto consider = [&](const fs::directory_entry& e) {
+    if (!e.is_regular_file()) return;
+    if (IsImageExtension(e.path().extension().string())) files.push_back(e.path());
+    else if (e.path().filename().string()[0] != '.')
+      result.warnings.push_back(e.path().string() + ": skipped, not an image (JPEG, PNG or TIFF)");
+  };
+  if (options.recursive)
+    for (const auto& e : fs::recursive_directory_iterator(dir)) consider(e);
+  else
+    for (const auto& e : fs::directory_iterator(dir)) consider(e);
+  std::sort(files.begin(), files.end());
+
+  std::map<std::tuple<std::string, std::string, int, int>, std::uint32_t> groups;
+  for (const auto& f : files) {
+    InputImage im;
+    im.path = fs::absolute(f);
+    im.name = fs::relative(f, dir).generic_string();
+    // Decoding the pixels is the only reliable test of a corrupt file.
+    const cv::Mat pixels = cv::imread(f.string(), cv::IMREAD_GRAYSCALE | cv::IMREAD_IGNORE_ORIENTATION);
+    if (pixels.empty() || pixels.cols < 16 || pixels.rows < 16) {
+      result.warnings.push_back(f.string() + ": skipped, corrupt or unreadable image");
+      continue;
+    }
+    im.width = pixels.cols;
+    im.height = pixels.rows;
+    ReadExif(f, im);
+    if (!im.focal_from_exif) im.focal_px = 1.2 * std::max(im.width, im.height);  // COLMAP's default prior
+    const auto key = std::make_tuple(im.make, im.model, im.width, im.height);
+    auto it = groups.find(key);
+    if (it == groups.end()) {
+      CameraGroup g;
+      g.id = static_cast<std::uint32_t>(result.cameras.size() + 1);
+      g.make = im.make;
+      g.model = im.model;
+      g.camera = MakeCamera(CameraModelId::kSimpleRadial, static_cast<std::uint64_t>(im.width),
+                            static_cast<std::uint64_t>(im.height), im.focal_px);
+      g.camera.camera_id = g.id;
+      g.prior_focal_length = im.focal_from_exif;
+      result.cameras.push_back(g);
+      it = groups.emplace(key, g.id).first;
+    }
+    im.camera = it->second;
+    result.images.push_back(std::move(im));
+  }
+  if (result.images.empty())
+    ThrowBadInput(dir.string(), "", files.empty() ? "no images (JPEG, PNG or TIFF) in the folder" : "no readable image in the folder");
+  if (result.images.size() < 2)
+    ThrowBadInput(dir.string(), "", "only one readable image: a reconstruction needs at least two views");
+  return result;
+}
+
+}  // namespace metricsfm

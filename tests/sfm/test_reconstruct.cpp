@@ -1,0 +1,99 @@
+// The sparse reconstruction controller end to end on a generated room.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../test_util.hpp"
+#include "metricsfm/error.hpp"
+#include "metricsfm/io.hpp"
+#include "metricsfm/sfm/reconstruct.hpp"
+#include "metricsfm/synth.hpp"
+
+using namespace metricsfm;
+namespace fs = std::filesystem;
+
+TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  SynthConfig cfg = SynthPreset("demo");
+  cfg.seed = 3;
+  // The demo preset: 30 images once round the room (fewer leave too little overlap between views).
+  WriteSynthDataset(cfg, dir / "scene");
+  std::ofstream(dir / "scene" / "images" / "zz_broken.jpg") << "\xff\xd8 not really";
+
+  ReconstructOptions opt;
+  opt.images = dir / "scene" / "images";
+  opt.features.max_features = 3000;
+  Workspace ws(dir / "ws");
+  const ReconstructSummary s = ReconstructSparse(opt, ws);
+  EXPECT_EQ(s.images, 30u) << "the corrupt file is skipped";
+  EXPECT_EQ(s.registered, 30u);
+  EXPECT_LT(s.mean_reprojection_error, 1.0);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("zz_broken.jpg"), std::string::npos);
+  EXPECT_TRUE(HasModel(ws.sparse_model()));
+  EXPECT_TRUE(fs::exists(ws.log_dir() / "matching.log"));
+  std::ifstream report(ws.report());
+  const auto j = nlohmann::json::parse(report);
+  for (const char* stage : {"ingest", "features", "matching", "mapping"}) EXPECT_TRUE(j["stages"].contains(stage)) << stage;
+  EXPECT_EQ(j["stages"]["mapping"]["registered"], 30.0);
+  EXPECT_GT(j["stages"]["features"]["keypoints"].get<double>(), 30 * 300.0);
+
+  // Same inputs and options: every stage is skipped, the model is untouched.
+  const auto before = fs::last_write_time(ws.sparse_model() / "points3D.bin");
+  const ReconstructSummary again = ReconstructSparse(opt, ws);
+  EXPECT_TRUE(again.stages_run.empty());
+  EXPECT_EQ(again.stages_skipped.size(), 4u);
+  EXPECT_EQ(fs::last_write_time(ws.sparse_model() / "points3D.bin"), before);
+
+  // Another option reruns from the stage it affects.
+  opt.matcher = MatcherKind::kSequential;
+  const ReconstructSummary seq = ReconstructSparse(opt, ws);
+  EXPECT_EQ(seq.stages_run, (std::vector<std::string>{"matching", "mapping"}));
+  EXPECT_GE(seq.registered, 15u) << "sequential pairs only: weaker than exhaustive on a loop, but a model";
+
+  // A workspace of another scene is refused unless forced.
+  SynthConfig other = cfg;
+  other.seed = 4;
+  other.num_images = 4;
+  other.width = 160;
+  other.height = 120;
+  WriteSynthDataset(other, dir / "other");
+  ReconstructOptions o2 = opt;
+  o2.images = dir / "other" / "images";
+  try {
+    ReconstructSparse(o2, ws);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
+    EXPECT_NE(std::string(e.what()).find("already holds another scene (30 images"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(HasModel(ws.sparse_model())) << "the earlier result survives the refusal";
+}
+
+TEST(Reconstruct, TooLittleOverlapIsAReconstructionFailure) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  // Two unrelated rooms, one image each from far apart: nothing to start a model from.
+  for (int seed : {5, 6}) {
+    SynthConfig cfg = SynthPreset("demo");
+    cfg.seed = static_cast<std::uint64_t>(seed);
+    cfg.num_images = 1;
+    cfg.width = 320;
+    cfg.height = 240;
+    WriteSynthDataset(cfg, dir / ("s" + std::to_string(seed)));
+    fs::create_directories(dir / "images");
+    fs::copy_file(dir / ("s" + std::to_string(seed)) / "images" / "img_0000.jpg", dir / "images" / ("room" + std::to_string(seed) + ".jpg"));
+  }
+  ReconstructOptions opt;
+  opt.images = dir / "images";
+  Workspace ws(dir / "ws");
+  try {
+    ReconstructSparse(opt, ws);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kReconstructionFailed) << e.what();
+    EXPECT_NE(std::string(e.what()).find("of 2 images registered"), std::string::npos) << e.what();
+  }
+}
