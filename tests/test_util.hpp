@@ -5,8 +5,11 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
+
+#include "metricsfm/error.hpp"
 
 namespace metricsfm::test {
 
@@ -33,6 +36,19 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// Runs f, which must throw metricsfm::Error of `kind`; returns its message ("" and a test
+// failure when it does not throw).
+inline std::string ErrorMessage(const std::function<void()>& f, ErrorKind kind = ErrorKind::kBadInput) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), kind) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "no error";
+  return "";
+}
 
 // ../shared/data/<name> beside the repository, or empty when absent.
 inline std::filesystem::path SharedData(const std::string& name) {

@@ -22,14 +22,7 @@ void Noise(const fs::path& p, int w, int h, int seed = 1) {
 }
 
 std::string IngestError(const fs::path& dir) {
-  try {
-    IngestImages(dir);
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
-    return e.what();
-  }
-  ADD_FAILURE() << "no error";
-  return "";
+  return test::ErrorMessage([&] { IngestImages(dir); });
 }
 
 }  // namespace

@@ -65,16 +65,7 @@ void WriteBytes(const std::filesystem::path& p, const std::string& s) {
   out << s;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kBadInput) << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "no error";
-  return "";
-}
+std::string ErrorOf(const std::function<void()>& f) { return test::ErrorMessage(f); }
 
 }  // namespace
 

@@ -56,14 +56,7 @@ void ExpectSameCloud(const PointCloud& a, const PointCloud& b, double tol) {
 
 std::string PlyError(const std::string& bytes) {
   std::istringstream in(bytes);
-  try {
-    ReadPly(in, "cloud.ply");
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
-    return e.what();
-  }
-  ADD_FAILURE() << "no error";
-  return "";
+  return test::ErrorMessage([&] { ReadPly(in, "cloud.ply"); });
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "metricsfm/io.hpp"
 #include "metricsfm/sfm/colmap_runner.hpp"
 #include "metricsfm/sfm/reconstruct.hpp"
+#include "metricsfm/synth.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;
@@ -48,9 +49,18 @@ std::map<std::string, long> AnalyzerCounts(const ColmapRunner& colmap, const fs:
 
 TEST(ColmapInterop, OurDatabaseIsMatchedAndMappedAndTheModelRoundTrips) {
   METRICSFM_REQUIRE_COLMAP();
-  METRICSFM_REQUIRE_SHARED_DATA(strecha, "strecha_fountain_p11");
   test::TempDir ws;
-  PrepareStrechaImages(strecha / "images", ws / "images", 5, 768);
+  // Real photos when ../shared is there, else a generated room: this test must run on any clone.
+  std::size_t expected_images = 5;
+  if (const auto strecha = test::SharedData("strecha_fountain_p11"); !strecha.empty()) {
+    PrepareStrechaImages(strecha / "images", ws / "images", 5, 768);
+  } else {
+    SynthConfig cfg = SynthPreset("demo");
+    cfg.seed = 1;
+    WriteSynthDataset(cfg, ws / "scene");
+    fs::rename(ws / "scene" / "images", ws / "images");
+    expected_images = 30;
+  }
   // Our ingest and OpenCV features write the database; COLMAP's matcher and mapper read it.
   ReconstructOptions opt;
   opt.images = ws / "images";
@@ -59,9 +69,9 @@ TEST(ColmapInterop, OurDatabaseIsMatchedAndMappedAndTheModelRoundTrips) {
   ReconstructSparse(opt, workspace);
   {
     Database db(ws / "database.db");
-    EXPECT_EQ(db.NumRows("keypoints"), 5u);
-    EXPECT_EQ(db.NumRows("matches"), 10u) << "5 images, 10 pairs";
-    EXPECT_GE(db.NumRows("two_view_geometries"), 4u);
+    EXPECT_EQ(db.NumRows("keypoints"), expected_images);
+    EXPECT_EQ(db.NumRows("matches"), expected_images * (expected_images - 1) / 2) << "every pair";
+    EXPECT_GE(db.NumRows("two_view_geometries"), expected_images - 1);
   }
   ASSERT_TRUE(HasModel(ws / "sparse" / "0"));
   const ColmapRunner colmap(ws / "log");
@@ -72,7 +82,7 @@ TEST(ColmapInterop, OurDatabaseIsMatchedAndMappedAndTheModelRoundTrips) {
              {"--input_path", (ws / "sparse" / "0").string(), "--output_path", (ws / "sparse").string(),
               "--output_type", "TXT"});
   const Reconstruction txt = ReadModel(ws / "sparse", ModelFormat::kText);
-  EXPECT_EQ(bin.images.size(), 5u) << "every image registers";
+  EXPECT_EQ(bin.images.size(), expected_images) << "every image registers";
   EXPECT_GT(bin.points3D.size(), 500u);
   EXPECT_EQ(bin, txt) << "binary and text models must hold the same numbers";
   EXPECT_LT(bin.MeanReprojectionError(), 1.5);

@@ -62,13 +62,8 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
   WriteSynthDataset(other, dir / "other");
   ReconstructOptions o2 = opt;
   o2.images = dir / "other" / "images";
-  try {
-    ReconstructSparse(o2, ws);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
-    EXPECT_NE(std::string(e.what()).find("already holds another scene (30 images"), std::string::npos) << e.what();
-  }
+  EXPECT_NE(test::ErrorMessage([&] { ReconstructSparse(o2, ws); }).find("already holds another scene (30 images"),
+            std::string::npos);
   EXPECT_TRUE(HasModel(ws.sparse_model())) << "the earlier result survives the refusal";
 }
 
@@ -89,11 +84,6 @@ TEST(Reconstruct, TooLittleOverlapIsAReconstructionFailure) {
   ReconstructOptions opt;
   opt.images = dir / "images";
   Workspace ws(dir / "ws");
-  try {
-    ReconstructSparse(opt, ws);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kReconstructionFailed) << e.what();
-    EXPECT_NE(std::string(e.what()).find("of 2 images registered"), std::string::npos) << e.what();
-  }
+  const std::string msg = test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kReconstructionFailed);
+  EXPECT_NE(msg.find("of 2 images registered"), std::string::npos) << msg;
 }

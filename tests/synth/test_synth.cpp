@@ -210,12 +210,7 @@ TEST(Synth, BadConfigIsAUsageError) {
   SynthConfig c = Tiny(1);
   c.min_width = 6;
   c.max_width = 4;
-  try {
-    GenerateScene(c);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-  }
+  EXPECT_NE(test::ErrorMessage([&] { GenerateScene(c); }, ErrorKind::kUsage).find("room width range"), std::string::npos);
   EXPECT_THROW(SynthPreset("nope"), Error);
 }
 
