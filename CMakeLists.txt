@@ -16,7 +16,7 @@ option(METRICSFM_BUILD_BENCH "Build the benchmarks under bench/" ON)
 option(METRICSFM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio features2d calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio features2d calib3d video)
 find_package(Ceres 2 REQUIRED)
 # Debian's VTK (pulled in by PCL io) names MPI::MPI_C in its link interface: find MPI first.
 find_package(MPI QUIET COMPONENTS C)

@@ -12,7 +12,8 @@ target_link_libraries(metricsfm_io PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBR
 metricsfm_add_stage(ingest SOURCES ingest/images.cpp DEPS metricsfm_io opencv_core opencv_imgcodecs exiv2lib)
 metricsfm_add_stage(features SOURCES features/sift.cpp
   DEPS metricsfm_io opencv_core opencv_imgcodecs opencv_imgproc opencv_features2d Threads::Threads)
-metricsfm_add_stage(sfm SOURCES sfm/colmap_runner.cpp sfm/reconstruct.cpp DEPS metricsfm_io metricsfm_ingest metricsfm_features)
+metricsfm_add_stage(sfm SOURCES sfm/colmap_runner.cpp sfm/matching.cpp sfm/reconstruct.cpp
+  DEPS metricsfm_io metricsfm_ingest metricsfm_features opencv_core opencv_calib3d Threads::Threads)
 
 metricsfm_add_stage(synth
   SOURCES synth/layout.cpp synth/camera_path.cpp synth/textures.cpp synth/tracer.cpp synth/render.cpp

@@ -26,6 +26,7 @@ struct InputOptions {
   bool recursive = false;
   bool force = false;
   std::string matcher = "auto";
+  std::string matching_backend = "ours";
   int max_features = 8192;
   double contrast = 0.02;
   bool plain_sift = false;
@@ -39,6 +40,9 @@ void AddInputs(CLI::App* cmd, InputOptions& in) {
   cmd->add_flag("--force", in.force, "Redo stages whose outputs exist; replace a workspace of another scene");
   cmd->add_option("--matcher", in.matcher, "Image pairs: auto, exhaustive or sequential (ordered captures)")
       ->check(CLI::IsMember({"auto", "exhaustive", "sequential"}))
+      ->capture_default_str();
+  cmd->add_option("--matching-backend", in.matching_backend, "ours (OpenCV FLANN + RANSAC) or colmap (its CPU matchers)")
+      ->check(CLI::IsMember({"ours", "colmap"}))
       ->capture_default_str();
   cmd->add_option("--max-features", in.max_features, "SIFT features per image")->check(CLI::Range(100, 100000))->capture_default_str();
   cmd->add_flag("--plain-sift", in.plain_sift, "L2-normalised SIFT instead of RootSIFT");
@@ -56,6 +60,7 @@ void RunSparse(const InputOptions& in, const GlobalOptions& g) {
   opt.force = in.force;
   opt.matcher = in.matcher == "exhaustive" ? MatcherKind::kExhaustive
                 : in.matcher == "sequential" ? MatcherKind::kSequential : MatcherKind::kAuto;
+  opt.matching_backend = in.matching_backend == "colmap" ? MatchingBackend::kColmap : MatchingBackend::kOurs;
   opt.features.max_features = in.max_features;
   opt.features.root_sift = !in.plain_sift;
   opt.features.contrast_threshold = in.contrast;

@@ -161,29 +161,44 @@ ReconstructSummary ReconstructSparse(const ReconstructOptions& opt, Workspace& w
   MatcherKind kind = opt.matcher;
   if (kind == MatcherKind::kAuto)
     kind = in.images.size() <= opt.exhaustive_limit ? MatcherKind::kExhaustive : MatcherKind::kSequential;
+  const bool ours = opt.matching_backend == MatchingBackend::kOurs;
   const std::string fp_matching = Fingerprint(fp_features + "|match:" + std::to_string(static_cast<int>(kind)) + "," +
-                                              std::to_string(opt.sequential_overlap));
+                                              std::to_string(opt.sequential_overlap) + (ours ? ",ours" : ",colmap"));
   if (!ws.StageDone("matching", fp_matching)) {
     ws.ClearStage("mapping");
     t0 = std::chrono::steady_clock::now();
-    {
+    if (ours) {
       Database db(ws.database());
       db.ClearMatches();
+      std::vector<std::uint32_t> ids;
+      for (const auto& im : db.ReadImages()) ids.push_back(im.image_id);  // name order, as ingested
+      const auto pairs = kind == MatcherKind::kExhaustive ? ExhaustivePairs(ids) : SequentialPairs(ids, opt.sequential_overlap, true);
+      MatchOptions mo;
+      mo.threads = threads;
+      MatchAndVerify(db, pairs, mo);
+    } else {
+      {
+        Database db(ws.database());
+        db.ClearMatches();
+      }
+      const std::string db_path = ws.database().string();
+      const std::string nt = std::to_string(threads);
+      if (kind == MatcherKind::kExhaustive)
+        colmap.Run("matching", "exhaustive_matcher",
+                   {"--database_path", db_path, "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", nt}, run_opts);
+      else
+        colmap.Run("matching", "sequential_matcher",
+                   {"--database_path", db_path, "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", nt,
+                    "--SequentialMatching.overlap", std::to_string(opt.sequential_overlap),
+                    "--SequentialMatching.quadratic_overlap", "1", "--SequentialMatching.loop_detection", "0"},
+                   run_opts);
     }
-    const std::string db_path = ws.database().string();
-    const std::string nt = std::to_string(threads);
-    if (kind == MatcherKind::kExhaustive)
-      colmap.Run("matching", "exhaustive_matcher",
-                 {"--database_path", db_path, "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", nt}, run_opts);
-    else
-      colmap.Run("matching", "sequential_matcher",
-                 {"--database_path", db_path, "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", nt,
-                  "--SequentialMatching.overlap", std::to_string(opt.sequential_overlap),
-                  "--SequentialMatching.quadratic_overlap", "1", "--SequentialMatching.loop_detection", "0"},
-                 run_opts);
     const Database db(ws.database());
+    std::size_t verified = 0;
+    for (const auto& [pair, rows] : db.TwoViewGeometryPairs()) verified += rows > 0;
     ws.RecordStage("matching", {{"seconds", Since(t0)}, {"pairs", static_cast<double>(db.NumRows("matches"))},
-                                {"verified_pairs", static_cast<double>(db.NumRows("two_view_geometries"))},
+                                {"verified_pairs", static_cast<double>(verified)},
+                                {"colmap_matcher", ours ? 0.0 : 1.0},
                                 {"sequential", kind == MatcherKind::kSequential ? 1.0 : 0.0}});
     ws.MarkStageDone("matching", fp_matching);
     summary.stages_run.push_back("matching");

@@ -10,16 +10,19 @@
 #include "metricsfm/features.hpp"
 #include "metricsfm/ingest.hpp"
 #include "metricsfm/io/workspace.hpp"
+#include "metricsfm/sfm/matching.hpp"
 
 namespace metricsfm {
 
 enum class MatcherKind { kAuto, kExhaustive, kSequential };
+enum class MatchingBackend { kOurs, kColmap };  // OpenCV FLANN + RANSAC, or COLMAP's CPU matchers
 
 struct ReconstructOptions {
   std::filesystem::path images;     // folder of photos
   IngestOptions ingest;
   FeatureOptions features;
   MatcherKind matcher = MatcherKind::kAuto;
+  MatchingBackend matching_backend = MatchingBackend::kOurs;
   int sequential_overlap = 10;
   std::size_t exhaustive_limit = 80;  // auto: exhaustive up to this many images, sequential beyond
   bool force = false;                  // redo every stage
