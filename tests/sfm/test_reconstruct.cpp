@@ -33,7 +33,7 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_NE(s.warnings[0].find("zz_broken.jpg"), std::string::npos);
   EXPECT_TRUE(HasModel(ws.sparse_model()));
-  EXPECT_TRUE(fs::exists(ws.log_dir() / "matching.log"));
+  EXPECT_TRUE(fs::exists(ws.log_dir() / "mapping.log"));
   std::ifstream report(ws.report());
   const auto j = nlohmann::json::parse(report);
   for (const char* stage : {"ingest", "features", "matching", "mapping"}) EXPECT_TRUE(j["stages"].contains(stage)) << stage;
@@ -47,11 +47,13 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
   EXPECT_EQ(again.stages_skipped.size(), 4u);
   EXPECT_EQ(fs::last_write_time(ws.sparse_model() / "points3D.bin"), before);
 
-  // Another option reruns from the stage it affects.
+  // Another option reruns from the stage it affects; here COLMAP's own sequential matcher.
   opt.matcher = MatcherKind::kSequential;
+  opt.matching_backend = MatchingBackend::kColmap;
   const ReconstructSummary seq = ReconstructSparse(opt, ws);
   EXPECT_EQ(seq.stages_run, (std::vector<std::string>{"matching", "mapping"}));
   EXPECT_GE(seq.registered, 15u) << "sequential pairs only: weaker than exhaustive on a loop, but a model";
+  EXPECT_TRUE(fs::exists(ws.log_dir() / "matching.log"));
 
   // A workspace of another scene is refused unless forced.
   SynthConfig other = cfg;
