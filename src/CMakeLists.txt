@@ -9,7 +9,8 @@ metricsfm_add_stage(io
 target_include_directories(metricsfm_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(metricsfm_io PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
-metricsfm_add_stage(ingest SOURCES ingest/images.cpp DEPS metricsfm_io opencv_core opencv_imgcodecs exiv2lib)
+metricsfm_add_stage(ingest SOURCES ingest/images.cpp ingest/video.cpp
+  DEPS metricsfm_io opencv_core opencv_imgcodecs opencv_imgproc opencv_videoio opencv_video exiv2lib)
 metricsfm_add_stage(features SOURCES features/sift.cpp
   DEPS metricsfm_io opencv_core opencv_imgcodecs opencv_imgproc opencv_features2d Threads::Threads)
 metricsfm_add_stage(sfm SOURCES sfm/colmap_runner.cpp sfm/matching.cpp sfm/reconstruct.cpp

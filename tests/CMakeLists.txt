@@ -19,7 +19,7 @@ metricsfm_add_test(test_common SOURCES common/test_progress.cpp)
 metricsfm_add_test(test_io SOURCES io/test_camera_models.cpp io/test_model_io.cpp io/test_database.cpp
                                io/test_point_cloud.cpp DEPS ${PCL_IO_LIBRARIES})
 target_include_directories(test_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-metricsfm_add_test(test_ingest SOURCES ingest/test_ingest.cpp DEPS metricsfm_ingest opencv_imgproc)
+metricsfm_add_test(test_ingest SOURCES ingest/test_ingest.cpp ingest/test_video.cpp DEPS metricsfm_ingest opencv_imgproc opencv_videoio)
 metricsfm_add_test(test_features SOURCES features/test_features.cpp DEPS metricsfm_features opencv_imgproc)
 metricsfm_add_test(test_sfm SOURCES sfm/test_colmap_runner.cpp sfm/test_colmap_interop.cpp sfm/test_reconstruct.cpp
                            sfm/test_matching.cpp

@@ -44,6 +44,30 @@ struct IngestResult {
 // readable images.
 IngestResult IngestImages(const std::filesystem::path& dir, const IngestOptions& options = {});
 
+// Video: keyframes chosen by image motion (a new keyframe once tracked features have moved by
+// `min_motion` of the image width, or too few of them survive), the sharpest of the next few
+// frames taken (variance of the Laplacian), written as JPEG into `frames_dir`, named by their
+// timestamp in seconds ("000012.345.jpg") so that name order is time order.
+struct VideoOptions {
+  double min_motion = 0.06;     // median feature displacement, as a fraction of the image width
+  double min_tracked = 0.5;     // fraction of features still tracked below which a keyframe is due
+  int sharpness_window = 5;     // frames considered after each trigger
+  int max_frames = 400;         // cap on keyframes (evenly thinned beyond)
+  int jpeg_quality = 95;
+};
+
+struct VideoSummary {
+  int frames_read = 0;
+  int keyframes = 0;
+  double duration_s = 0;
+  double fps = 0;
+};
+
+// Extracts the keyframes of `video` into `frames_dir` (emptied first). Throws kBadInput when
+// OpenCV cannot open or decode the file, or when fewer than two keyframes result.
+VideoSummary ExtractKeyframes(const std::filesystem::path& video, const std::filesystem::path& frames_dir,
+                              const VideoOptions& options = {});
+
 // The focal length in pixels that EXIF implies for an image of `width` x `height`, or 0:
 // from FocalLengthIn35mmFilm, else FocalLength with the focal-plane resolution.
 struct ExifFocal {

@@ -53,9 +53,9 @@ void AddInputs(CLI::App* cmd, InputOptions& in) {
 
 // The sparse half of the reconstruction, shared by run and reconstruct; prints its summary.
 void RunSparse(const InputOptions& in, const GlobalOptions& g) {
-  if (!in.video.empty()) StagesNotBuilt("reconstruct --video", "video ingest (issue #4)");
   ReconstructOptions opt;
   opt.images = in.images;
+  opt.video = in.video;
   opt.ingest.recursive = in.recursive;
   opt.force = in.force;
   opt.matcher = in.matcher == "exhaustive" ? MatcherKind::kExhaustive
@@ -71,6 +71,7 @@ void RunSparse(const InputOptions& in, const GlobalOptions& g) {
   const ReconstructSummary s = ReconstructSparse(opt, ws);
   std::string skipped;
   for (const auto& st : s.stages_skipped) skipped += (skipped.empty() ? "" : ", ") + st;
+  if (s.video_frames > 0) std::printf("video: %zu keyframes of %d frames in %s\n", s.images, s.video_frames, ws.frames().c_str());
   std::printf("sparse: %zu of %zu images registered, %zu points, mean reprojection error %.3f px -> %s\n", s.registered,
               s.images, s.points, s.mean_reprojection_error, ws.sparse_model().c_str());
   if (!skipped.empty()) std::printf("resumed: %s already done (use --force to redo)\n", skipped.c_str());

@@ -98,16 +98,41 @@ ReconstructSummary ReconstructSparse(const ReconstructOptions& opt, Workspace& w
 
   // --- ingest ---
   auto t0 = std::chrono::steady_clock::now();
-  const IngestResult in = IngestImages(opt.images, opt.ingest);
-  CheckSameScene(ws, in, opt.images, opt.force);
+  fs::path images_dir = opt.images;
+  if (!opt.video.empty()) {
+    // Keyframes are the video's images; they are extracted again only when the video or the
+    // options change.
+    std::error_code ec;
+    const auto mtime = fs::last_write_time(opt.video, ec).time_since_epoch().count();
+    const VideoOptions& v = opt.video_options;
+    const std::string fp_video = Fingerprint(fs::absolute(opt.video).string() + "@" + std::to_string(mtime) + "|" +
+                                             std::to_string(v.min_motion) + "," + std::to_string(v.min_tracked) + "," +
+                                             std::to_string(v.sharpness_window) + "," + std::to_string(v.max_frames));
+    images_dir = ws.frames();
+    if (opt.force || !ws.StageDone("video", fp_video) || !fs::is_directory(images_dir)) {
+      ws.ClearStage("video");
+      const VideoSummary vs = ExtractKeyframes(opt.video, images_dir, v);
+      summary.video_frames = vs.frames_read;
+      ws.RecordStage("video", {{"seconds", Since(t0)}, {"frames", static_cast<double>(vs.frames_read)},
+                               {"keyframes", static_cast<double>(vs.keyframes)}, {"duration_s", vs.duration_s},
+                               {"fps", vs.fps}});
+      ws.MarkStageDone("video", fp_video);
+      summary.stages_run.push_back("video");
+    } else {
+      summary.stages_skipped.push_back("video");
+    }
+    t0 = std::chrono::steady_clock::now();
+  }
+  const IngestResult in = IngestImages(images_dir, opt.ingest);
+  CheckSameScene(ws, in, images_dir, opt.force);
   for (const auto& w : in.warnings) std::fprintf(stderr, "metricsfm: warning: %s\n", w.c_str());
   summary.images = in.images.size();
   summary.warnings = in.warnings;
-  const std::string fp_ingest = IngestFingerprint(in, opt.images);
+  const std::string fp_ingest = IngestFingerprint(in, images_dir);
   const bool redo_all = opt.force || !ws.StageDone("ingest", fp_ingest);
   if (redo_all) {
     for (const char* s : {"ingest", "features", "matching", "mapping", "dense"}) ws.ClearStage(s);
-    WriteIngestList(ws, in, opt.images);
+    WriteIngestList(ws, in, images_dir);
     ws.RecordStage("ingest", {{"seconds", Since(t0)}, {"images", static_cast<double>(in.images.size())},
                               {"cameras", static_cast<double>(in.cameras.size())},
                               {"skipped", static_cast<double>(in.warnings.size())}});
@@ -159,8 +184,8 @@ ReconstructSummary ReconstructSparse(const ReconstructOptions& opt, Workspace& w
 
   // --- matching ---
   MatcherKind kind = opt.matcher;
-  if (kind == MatcherKind::kAuto)
-    kind = in.images.size() <= opt.exhaustive_limit ? MatcherKind::kExhaustive : MatcherKind::kSequential;
+  if (kind == MatcherKind::kAuto)  // a video is an ordered capture
+    kind = opt.video.empty() && in.images.size() <= opt.exhaustive_limit ? MatcherKind::kExhaustive : MatcherKind::kSequential;
   const bool ours = opt.matching_backend == MatchingBackend::kOurs;
   const std::string fp_matching = Fingerprint(fp_features + "|match:" + std::to_string(static_cast<int>(kind)) + "," +
                                               std::to_string(opt.sequential_overlap) + (ours ? ",ours" : ",colmap"));
@@ -223,7 +248,7 @@ ReconstructSummary ReconstructSparse(const ReconstructOptions& opt, Workspace& w
     };
     try {
       colmap.Run("mapping", "mapper",
-                 {"--database_path", ws.database().string(), "--image_path", fs::absolute(opt.images).string(),
+                 {"--database_path", ws.database().string(), "--image_path", fs::absolute(images_dir).string(),
                   "--output_path", tmp.string(), "--Mapper.num_threads", std::to_string(threads)},
                  map_opts);
     } catch (const Error& e) {

@@ -89,3 +89,23 @@ TEST(Reconstruct, TooLittleOverlapIsAReconstructionFailure) {
   const std::string msg = test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kReconstructionFailed);
   EXPECT_NE(msg.find("of 2 images registered"), std::string::npos) << msg;
 }
+
+TEST(Reconstruct, VideoKeyframesAllRegister) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  SynthConfig cfg = SynthPreset("video");  // 30 fps walk with motion blur
+  cfg.seed = 3;
+  cfg.num_images = 120;
+  cfg.width = 640;
+  cfg.height = 480;
+  WriteSynthDataset(cfg, dir / "scene");
+  ReconstructOptions opt;
+  opt.video = dir / "scene" / "video.mp4";
+  Workspace ws(dir / "ws");
+  const ReconstructSummary s = ReconstructSparse(opt, ws);
+  EXPECT_EQ(s.video_frames, 120);
+  EXPECT_LE(s.images * 3, 120u) << "at most a third of the frames kept";
+  EXPECT_GE(s.images, 5u);
+  EXPECT_EQ(s.registered, s.images) << "every keyframe registers";
+  EXPECT_EQ(s.stages_run.front(), "video");
+}

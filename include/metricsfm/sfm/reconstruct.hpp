@@ -18,8 +18,10 @@ enum class MatcherKind { kAuto, kExhaustive, kSequential };
 enum class MatchingBackend { kOurs, kColmap };  // OpenCV FLANN + RANSAC, or COLMAP's CPU matchers
 
 struct ReconstructOptions {
-  std::filesystem::path images;     // folder of photos
+  std::filesystem::path images;     // folder of photos, or
+  std::filesystem::path video;      // a video: keyframes go to WS/frames/
   IngestOptions ingest;
+  VideoOptions video_options;
   FeatureOptions features;
   MatcherKind matcher = MatcherKind::kAuto;
   MatchingBackend matching_backend = MatchingBackend::kOurs;
@@ -33,6 +35,7 @@ struct ReconstructOptions {
 
 struct ReconstructSummary {
   std::size_t images = 0, registered = 0, points = 0, models = 0;
+  int video_frames = 0;  // frames decoded, for a video
   double mean_reprojection_error = 0;
   std::vector<std::string> stages_run, stages_skipped, warnings;
 };
