@@ -23,7 +23,7 @@ metricsfm_add_test(test_ingest SOURCES ingest/test_ingest.cpp ingest/test_video.
 metricsfm_add_test(test_features SOURCES features/test_features.cpp DEPS metricsfm_features opencv_imgproc)
 metricsfm_add_test(test_sfm SOURCES sfm/test_colmap_runner.cpp sfm/test_colmap_interop.cpp sfm/test_reconstruct.cpp
                            sfm/test_matching.cpp
-                   DEPS metricsfm_synth opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d)
+                   DEPS metricsfm_synth opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_videoio)
 metricsfm_add_test(test_synth SOURCES synth/test_synth.cpp DEPS metricsfm_synth)
 metricsfm_add_test(test_cli SOURCES cli/test_cli.cpp)
 add_dependencies(test_cli metricsfm)

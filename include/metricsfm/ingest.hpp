@@ -49,7 +49,7 @@ IngestResult IngestImages(const std::filesystem::path& dir, const IngestOptions&
 // frames taken (variance of the Laplacian), written as JPEG into `frames_dir`, named by their
 // timestamp in seconds ("000012.345.jpg") so that name order is time order.
 struct VideoOptions {
-  double min_motion = 0.06;     // median feature displacement, as a fraction of the image width
+  double min_motion = 0.03;     // median feature displacement, as a fraction of the image width
   double min_tracked = 0.5;     // fraction of features still tracked below which a keyframe is due
   int sharpness_window = 5;     // frames considered after each trigger
   int max_frames = 400;         // cap on keyframes (evenly thinned beyond)

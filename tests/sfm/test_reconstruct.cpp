@@ -3,6 +3,8 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "../test_util.hpp"
 #include "metricsfm/error.hpp"
@@ -108,4 +110,32 @@ TEST(Reconstruct, VideoKeyframesAllRegister) {
   EXPECT_GE(s.images, 5u);
   EXPECT_EQ(s.registered, s.images) << "every keyframe registers";
   EXPECT_EQ(s.stages_run.front(), "video");
+}
+
+TEST(Reconstruct, VideoMadeFromTheTumFrames) {
+  METRICSFM_REQUIRE_COLMAP();
+  METRICSFM_REQUIRE_SHARED_DATA(tum, "tum_fr3_long_office");
+  test::TempDir dir;
+  // The 17 frames (1 Hz) as a 30 fps MP4: each frame held for a second, as a phone video that
+  // pauses and moves; the keyframe selector must keep one per held frame at most.
+  std::vector<fs::path> frames;
+  for (const auto& e : fs::directory_iterator(tum / "rgb")) frames.push_back(e.path());
+  std::sort(frames.begin(), frames.end());
+  {
+    const cv::Mat first = cv::imread(frames[0].string());
+    cv::VideoWriter out((dir / "tum.mp4").string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 30, first.size());
+    ASSERT_TRUE(out.isOpened());
+    for (const auto& f : frames) {
+      const cv::Mat img = cv::imread(f.string());
+      for (int k = 0; k < 30; ++k) out.write(img);
+    }
+  }
+  ReconstructOptions opt;
+  opt.video = dir / "tum.mp4";
+  Workspace ws(dir / "ws");
+  const ReconstructSummary s = ReconstructSparse(opt, ws);
+  EXPECT_EQ(s.video_frames, 17 * 30);
+  EXPECT_LE(s.images * 3, static_cast<std::size_t>(s.video_frames));
+  EXPECT_GE(s.images, 10u);
+  EXPECT_EQ(s.registered, s.images) << "every keyframe registers";
 }
