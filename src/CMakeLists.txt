@@ -21,7 +21,18 @@ metricsfm_add_stage(synth
           synth/scan.cpp synth/dataset.cpp
   DEPS metricsfm_io nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_videoio Threads::Threads)
 
+# Stages added one issue at a time; each folder's CMakeLists.txt declares its library
+# metricsfm_<stage> with metricsfm_add_stage, and the metricsfm program links it.
+set(METRICSFM_LATER_STAGES dense align segment scale refine eval report)
+set(METRICSFM_CLI_STAGES "")
+foreach(stage ${METRICSFM_LATER_STAGES})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
+    add_subdirectory(${stage})
+    list(APPEND METRICSFM_CLI_STAGES metricsfm_${stage})
+  endif()
+endforeach()
+
 add_executable(metricsfm cli/main.cpp cli/cmd_pipeline.cpp cli/cmd_tools.cpp cli/cmd_synth.cpp)
 target_compile_options(metricsfm PRIVATE ${METRICSFM_WARNINGS})
-target_link_libraries(metricsfm PRIVATE metricsfm_io metricsfm_sfm metricsfm_synth CLI11::CLI11)
+target_link_libraries(metricsfm PRIVATE metricsfm_io metricsfm_sfm metricsfm_synth ${METRICSFM_CLI_STAGES} CLI11::CLI11)
 set_target_properties(metricsfm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

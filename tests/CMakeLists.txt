@@ -27,3 +27,10 @@ metricsfm_add_test(test_sfm SOURCES sfm/test_colmap_runner.cpp sfm/test_colmap_i
 metricsfm_add_test(test_synth SOURCES synth/test_synth.cpp DEPS metricsfm_synth)
 metricsfm_add_test(test_cli SOURCES cli/test_cli.cpp)
 add_dependencies(test_cli metricsfm)
+
+# Tests of the later stages live beside their sources' names: tests/<stage>/CMakeLists.txt.
+foreach(stage dense align segment scale refine eval report)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
+    add_subdirectory(${stage})
+  endif()
+endforeach()

@@ -13,6 +13,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libsqlite3-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libexiv2-dev libtbb-dev
   clang
+  chromium
 )
 
 missing=()
