@@ -20,7 +20,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio feature
 find_package(Ceres 2 REQUIRED)
 # Debian's VTK (pulled in by PCL io) names MPI::MPI_C in its link interface: find MPI first.
 find_package(MPI QUIET COMPONENTS C)
-find_package(PCL 1.12 REQUIRED COMPONENTS common io)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters features sample_consensus segmentation surface registration)
 find_package(SQLite3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
