@@ -77,6 +77,8 @@ TEST(Ingest, BadFolders) {
   EXPECT_NE(IngestError(dir.path()).find("no images (JPEG, PNG or TIFF)"), std::string::npos);
   std::ofstream(dir / "a.jpg") << "not a jpeg";
   EXPECT_NE(IngestError(dir.path()).find("no readable image"), std::string::npos);
+  Noise(dir / "b.png", 64, 48);
+  EXPECT_NE(IngestError(dir.path()).find("only one readable image"), std::string::npos);
 }
 
 TEST(Ingest, FocalFromExifFields) {
