@@ -4,7 +4,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
+#include <vector>
 
 namespace metricsfm {
 
@@ -15,6 +17,13 @@ struct Alignment {
   double confidence = 0.0;             // 0..1
   bool floor_found = false;            // false: the lowest horizontal support, not a floor
   std::string up_source;               // "cameras+planes", "planes", ...
+  std::size_t points = 0;              // finite input points used
+  // Added for issue #5:
+  std::size_t nonfinite_points = 0;    // input points skipped for NaN/infinite coordinates
+  double camera_plane_angle_deg = -1;  // angle between the cameras' up and the planes' up (-1: no cameras)
+  double min_camera_height = 0, max_camera_height = 0, mean_camera_height = 0;  // aligned frame; 0 without cameras
+  std::size_t cameras = 0;             // images whose up axes were used
+  std::vector<std::string> warnings;
 
   Eigen::Vector3d Apply(const Eigen::Vector3d& p) const {
     return rotation * p - Eigen::Vector3d(0, 0, floor_offset);
@@ -25,20 +34,59 @@ struct Alignment {
 
 #include <optional>
 
+#include "metricsfm/io/point_cloud.hpp"
+#include "metricsfm/segment.hpp"
+
 namespace metricsfm {
 
 struct Reconstruction;
-struct PointCloud;
 
 struct AlignOptions {
   int threads = 0;  // 0: all cores
+  // Added for issue #5 (all scale-free):
+  int k_neighbors = 20;
+  double voxel_factor = 3.0;        // coarser than segmentation: the alignment needs the big planes only
+  double smoothness_deg = 5.0;
+  double curvature = 0.08;
+  int min_region_voxels = 20;
+  double horizontal_deg = 10.0;     // final window around up for horizontal / level for vertical planes
+  bool manhattan_yaw = true;        // turn about up so that the dominant walls face x and y
 };
 
 // Up direction and floor of `cloud` (model units, any scale). With `cameras` (a COLMAP model of
 // the same scene) the images' up axes seed the estimate and the floor is chosen below every
 // camera; without, planes alone decide. Throws kBadInput for clouds it cannot align (empty,
 // no horizontal plane, ...), naming `source`.
+// Bad input (all ErrorKind::kBadInput, exit code 3): empty cloud; no finite point; too few points;
+// a single plane (nothing to tell its two sides apart); no horizontal plane. Points with NaN
+// coordinates are skipped and counted (nonfinite_points, a warning).
 Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* cameras, const AlignOptions& options,
                             const std::string& source);
+
+// Up from the images alone: the direction most nearly perpendicular to every camera's x (right)
+// axis (pitch-free; roll averages out), signed by the cameras' -y axes; falls back to the mean
+// -y axis projected off the common x axis when the cameras barely turn. Input (model) frame.
+// nullopt with fewer than one image.
+std::optional<Eigen::Vector3d> CameraUp(const Reconstruction& cameras);
+
+// The cloud in the aligned frame: positions, normals (rotated) and colours; scalar fields kept.
+PointCloud ApplyAlignment(const PointCloud& cloud, const Alignment& alignment);
+
+// A COLMAP model's points3D as a cloud (xyz, rgb), for aligning a sparse model.
+PointCloud CloudFromModel(const Reconstruction& model);
+
+struct AlignedScene {
+  Alignment alignment;
+  PointCloud cloud;            // aligned: z up, floor at z = 0; normals from the segmentation when the input had none
+  Segmentation segmentation;   // of `cloud`
+};
+
+// The stage's top-level entry (what `metricsfm align` runs): EstimateAlignment, ApplyAlignment,
+// SegmentPlanes (ceiling searched above the highest camera), with progress on stderr. Write the
+// result with WriteAlignedScene. Errors as EstimateAlignment.
+AlignedScene AlignAndSegment(const PointCloud& cloud, const Reconstruction* cameras, const AlignOptions& align_options,
+                             const SegmentOptions& segment_options, const std::string& source);
+// WriteAlignedOutputs(dir, scene.alignment, scene.cloud, scene.segmentation).
+void WriteAlignedScene(const std::filesystem::path& dir, const AlignedScene& scene);
 
 }  // namespace metricsfm

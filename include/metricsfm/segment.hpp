@@ -22,11 +22,13 @@ struct PlaneSegment {
   std::size_t num_points = 0;
   bool is_floor = false;
   bool is_ceiling = false;
+  double thickness = 0.0;           // rms distance of the points from the plane (model units)
 };
 
 }  // namespace metricsfm
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace metricsfm {
@@ -39,16 +41,38 @@ struct SegmentOptions {
   double smoothness_deg = 4.0;      // region growing: max angle between neighbouring normals
   double curvature = 0.05;          // region growing: max curvature of a seed
   int threads = 0;                  // 0: all cores
+  // Added for issue #5 (all scale-free):
+  double voxel_factor = 2.0;        // voxel edge = voxel_factor * the cloud's median point spacing
+  int min_segment_voxels = 30;      // smaller regions stay unlabelled
+  double horizontal_deg = 10.0;     // horizontal: normal within this of up; vertical: within this of level
+  // Ceiling: highest horizontal segment above this height (e.g. the highest camera) whose area is at
+  // least ceiling_min_area_ratio of the largest horizontal segment's.
+  double min_ceiling_height = 0.0;
+  double ceiling_min_area_ratio = 0.25;
 };
 
 struct Segmentation {
   std::vector<int> labels;          // per point of the aligned cloud: segment id, or -1
-  std::vector<PlaneSegment> segments;
+  std::vector<PlaneSegment> segments;  // id == index, largest (most points) first
+  double point_spacing = 0.0;       // median nearest-neighbour distance of the input (model units)
+  double voxel_size = 0.0;          // voxel edge used (model units)
+  std::optional<double> ceiling_height;  // area-weighted height of the ceiling segments
+  std::vector<Eigen::Vector3f> point_normals;  // per point: unit normal of its voxel (NaN where none),
+                                               // oriented up for floors, into the room for walls
 };
 
 // Planar segments of a cloud already in the aligned frame (z up, floor at z = 0). Every length
 // threshold is derived from the cloud's own point spacing, so the result does not depend on scale.
+// Throws kBadInput (naming `source`) for an empty cloud, one without finite points or with too few.
+// Points with NaN/infinite coordinates are skipped (label -1).
 Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& options);
+Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& options, const std::string& source);
+
+const char* SegmentClassName(SegmentClass c);  // "horizontal", "vertical", "other"
+
+// The aligned cloud as written to segments.ply: a colour per segment (grey for none), scalar
+// fields "segment" (id or -1) and "class" (0 horizontal, 1 vertical, 2 other, -1 none).
+PointCloud SegmentsCloud(const PointCloud& aligned, const Segmentation& segmentation);
 
 // WS/aligned/: alignment.json, segments.json, segments.ply, cloud.ply (the aligned cloud).
 void WriteAlignedOutputs(const std::filesystem::path& dir, const Alignment& alignment, const PointCloud& aligned,
@@ -56,5 +80,8 @@ void WriteAlignedOutputs(const std::filesystem::path& dir, const Alignment& alig
 // Reads alignment.json / segments.json as WriteAlignedOutputs wrote them (kBadInput on errors).
 Alignment ReadAlignmentJson(const std::filesystem::path& file);
 std::vector<PlaneSegment> ReadSegmentsJson(const std::filesystem::path& file);
+// segments.json's "ceiling_height" (nullopt when null) and "point_spacing".
+std::optional<double> ReadCeilingHeight(const std::filesystem::path& file);
+double ReadPointSpacing(const std::filesystem::path& file);
 
 }  // namespace metricsfm

@@ -1,0 +1,363 @@
+// EstimateAlignment: up from the cameras (when known) refined by the planes, or from the planes
+// alone; a Manhattan yaw; the floor as the lowest large horizontal plane below every camera.
+// All thresholds are angles, ratios or multiples of the cloud's own voxel size.
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "../segment/planes.hpp"
+#include "metricsfm/align.hpp"
+#include "metricsfm/error.hpp"
+#include "metricsfm/io/reconstruction.hpp"
+#include "metricsfm/progress.hpp"
+
+namespace metricsfm {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct PlaneInfo {
+  Eigen::Vector3d normal, centroid;
+  double weight;  // voxels: proportional to area, as the voxels sample surfaces evenly
+  int region;
+};
+
+// Regions that are planes: rms thickness below a fifth of their smaller in-plane spread.
+std::vector<PlaneInfo> PlanarRegions(const planes::Analysis& a) {
+  std::vector<PlaneInfo> out;
+  for (std::size_t r = 0; r < a.regions.size(); ++r) {
+    const auto& reg = a.regions[r];
+    if (reg.eigenvalues(0) > 0.04 * reg.eigenvalues(1)) continue;
+    out.push_back({reg.normal, reg.centroid, static_cast<double>(reg.voxels.size()), static_cast<int>(r)});
+  }
+  return out;
+}
+
+// Least squares up for planes classified around `u`: horizontal normals parallel to it,
+// vertical ones perpendicular: the top eigenvector of sum_h w n n^T - sum_v w n n^T.
+Eigen::Vector3d RefineUp(const std::vector<PlaneInfo>& planes, Eigen::Vector3d u, double window_deg,
+                         double* horizontal_weight) {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  double wh = 0;
+  const double c = std::cos(window_deg * kDeg), s = std::sin(window_deg * kDeg);
+  for (const auto& p : planes) {
+    const double d = std::abs(p.normal.dot(u));
+    if (d >= c) {
+      A += p.weight * p.normal * p.normal.transpose();
+      wh += p.weight;
+    } else if (d <= s) {
+      A -= p.weight * p.normal * p.normal.transpose();
+    }
+  }
+  *horizontal_weight = wh;
+  if (wh <= 0) return u;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(A);
+  Eigen::Vector3d v = es.eigenvectors().col(2).normalized();
+  return v.dot(u) < 0 ? -v : v;
+}
+
+// Without cameras: the axis of the dominant Manhattan frame that is most likely up. Each large
+// plane's normal is a candidate, scored by the area parallel or perpendicular to it; of the
+// best frame's (up to) three axes, up is the one with the most parallel area per extent of the
+// cloud along it (rooms are lower than they are wide, and floor, ceiling and furniture tops
+// add up to more area than a pair of walls).
+Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const planes::Analysis& a) {
+  const double c = std::cos(10 * kDeg), s = std::sin(10 * kDeg);
+  auto support = [&](const Eigen::Vector3d& u, double* parallel) {
+    double par = 0, perp = 0;
+    for (const auto& p : planes) {
+      const double d = std::abs(p.normal.dot(u));
+      if (d >= c) par += p.weight;
+      if (d <= s) perp += p.weight;
+    }
+    if (parallel) *parallel = par;
+    return par + perp;
+  };
+  const std::size_t cands = std::min<std::size_t>(planes.size(), 12);
+  std::vector<std::size_t> order(planes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return planes[l].weight > planes[r].weight; });
+  double best = -1;
+  Eigen::Vector3d axis0 = planes[order[0]].normal;
+  for (std::size_t k = 0; k < cands; ++k) {
+    const double sc = support(planes[order[k]].normal, nullptr);
+    if (sc > best) best = sc, axis0 = planes[order[k]].normal;
+  }
+  // The other axes: the largest plane perpendicular to axis0, then the cross product.
+  std::vector<Eigen::Vector3d> axes{axis0};
+  for (std::size_t k : order)
+    if (std::abs(planes[k].normal.dot(axis0)) <= s) {
+      Eigen::Vector3d b = planes[k].normal - planes[k].normal.dot(axis0) * axis0;
+      b.normalize();
+      axes.push_back(b);
+      axes.push_back(axis0.cross(b).normalized());
+      break;
+    }
+  auto extent = [&](const Eigen::Vector3d& u) {
+    std::vector<double> h(a.voxels.size());
+    for (std::size_t i = 0; i < h.size(); ++i) h[i] = u.dot(a.voxels[i].cast<double>());
+    std::sort(h.begin(), h.end());
+    return std::max(1e-30, h[h.size() - 1 - h.size() / 100] - h[h.size() / 100]);
+  };
+  double best_score = -1;
+  Eigen::Vector3d up = axis0;
+  for (const auto& ax : axes) {
+    double par = 0;
+    support(ax, &par);
+    const double e = extent(ax);
+    const double score = par / (e * e);
+    if (score > best_score) best_score = score, up = ax;
+  }
+  return up;
+}
+
+// Sign of up without cameras: furniture stands on the floor, so the horizontal surfaces and the
+// bulk of the points between floor and ceiling sit in the lower part of the room. Returns a
+// margin in [-1, 1]; positive means `u` points up.
+double UpSignEvidence(const planes::Analysis& a, const std::vector<PlaneInfo>& planes, const Eigen::Vector3d& u) {
+  std::vector<double> h(a.voxels.size());
+  for (std::size_t i = 0; i < h.size(); ++i) h[i] = u.dot(a.voxels[i].cast<double>());
+  std::vector<double> sorted = h;
+  std::sort(sorted.begin(), sorted.end());
+  const double lo = sorted[sorted.size() / 100], hi = sorted[sorted.size() - 1 - sorted.size() / 100];
+  const double mid = 0.5 * (lo + hi), band = 0.1 * (hi - lo);
+  const double c = std::cos(10 * kDeg);
+  double h_low = 0, h_high = 0;  // horizontal surfaces strictly between the extremes
+  for (const auto& p : planes) {
+    if (std::abs(p.normal.dot(u)) < c) continue;
+    const double z = u.dot(p.centroid);
+    if (z < lo + band || z > hi - band) continue;
+    (z < mid ? h_low : h_high) += p.weight;
+  }
+  double m_low = 0, m_high = 0;  // all voxels strictly between the extremes
+  for (double z : h) {
+    if (z < lo + band || z > hi - band) continue;
+    (z < mid ? m_low : m_high) += 1;
+  }
+  const double hs = h_low + h_high > 0 ? (h_low - h_high) / (h_low + h_high) : 0;
+  const double ms = m_low + m_high > 0 ? (m_low - m_high) / (m_low + m_high) : 0;
+  return std::abs(hs) > 0.2 ? hs : 0.5 * hs + 0.5 * ms;
+}
+
+}  // namespace
+
+PointCloud CloudFromModel(const Reconstruction& model) {
+  PointCloud c;
+  c.reserve(model.points3D.size());
+  c.colors.reserve(model.points3D.size());
+  for (const auto& [id, p] : model.points3D) {
+    c.positions.push_back(p.xyz.cast<float>());
+    c.colors.push_back(p.rgb);
+  }
+  return c;
+}
+
+PointCloud ApplyAlignment(const PointCloud& cloud, const Alignment& al) {
+  PointCloud out = cloud;
+  const Eigen::Matrix3f R = al.rotation.cast<float>();
+  const Eigen::Vector3f off(0, 0, static_cast<float>(al.floor_offset));
+  for (auto& p : out.positions) p = R * p - off;
+  for (auto& n : out.normals) n = R * n;
+  return out;
+}
+
+Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* cameras, const AlignOptions& opt,
+                            const std::string& source) {
+  cloud.Validate(source);
+  planes::AnalysisOptions ao;
+  ao.k_neighbors = opt.k_neighbors;
+  ao.voxel_factor = opt.voxel_factor;
+  ao.smoothness_deg = opt.smoothness_deg;
+  ao.curvature = opt.curvature;
+  ao.min_region_voxels = opt.min_region_voxels;
+  ao.threads = opt.threads;
+  const planes::Analysis a = planes::Analyse(cloud.positions, ao, source);
+
+  Alignment al;
+  al.points = a.finite_points;
+  al.nonfinite_points = cloud.size() - a.finite_points;
+  if (al.nonfinite_points > 0)
+    al.warnings.push_back(source + ": " + std::to_string(al.nonfinite_points) +
+                          " points with NaN or infinite coordinates skipped");
+
+  const std::vector<PlaneInfo> planes = PlanarRegions(a);
+  const double V = static_cast<double>(a.voxels.size());
+  if (planes.empty())
+    throw Error(ErrorKind::kBadInput, source + ": no planar surface found (" + std::to_string(a.voxels.size()) +
+                                          " voxels, no region passed the smoothness test)");
+
+  // A single plane: nothing but the plane's two sides to choose up from.
+  {
+    const PlaneInfo* big = &planes[0];
+    for (const auto& p : planes)
+      if (p.weight > big->weight) big = &p;
+    const double tol = 3.0 * a.voxel;
+    double other = 0;
+    for (const auto& p : planes)
+      if (std::abs(p.normal.dot(big->normal)) < std::cos(10 * kDeg) ||
+          std::abs(big->normal.dot(p.centroid - big->centroid)) > tol)
+        other += p.weight;
+    if (other < 0.03 * V)
+      throw Error(ErrorKind::kBadInput, source + ": the cloud is a single plane (" +
+                                            std::to_string(static_cast<long>(big->weight)) + " of " +
+                                            std::to_string(a.voxels.size()) +
+                                            " voxels): no walls, floor or furniture to tell up from down");
+  }
+
+  std::optional<Eigen::Vector3d> cam_up = cameras ? CameraUp(*cameras) : std::nullopt;
+  Eigen::Vector3d u = cam_up ? *cam_up : ManhattanUp(planes, a);
+  double wh = 0;
+  for (double window : {20.0, 10.0, opt.horizontal_deg}) u = RefineUp(planes, u, window, &wh);
+  if (wh <= 0)
+    throw Error(ErrorKind::kBadInput,
+                source + ": no horizontal plane found" +
+                    (cam_up ? std::string(" within ") + std::to_string(static_cast<int>(opt.horizontal_deg)) +
+                                  " degrees of the cameras' up"
+                            : std::string("")) +
+                    ": cannot place a floor");
+  double sign_margin = 1;
+  if (cam_up) {
+    if (u.dot(*cam_up) < 0) u = -u;
+    al.up_source = "cameras+planes";
+    al.camera_plane_angle_deg = std::acos(std::clamp(u.dot(*cam_up), -1.0, 1.0)) / kDeg;
+    if (al.camera_plane_angle_deg > 5)
+      al.warnings.push_back("planes and cameras disagree on up by " +
+                            std::to_string(al.camera_plane_angle_deg).substr(0, 4) + " degrees");
+  } else {
+    sign_margin = UpSignEvidence(a, planes, u);
+    if (sign_margin < 0) u = -u;
+    sign_margin = std::abs(sign_margin);
+    al.up_source = "planes";
+  }
+  u.normalize();
+  al.up_input = u;
+
+  // Yaw: the dominant wall direction (angles modulo 90 degrees, averaged as 4 theta), measured
+  // from the input x axis so that the choice among the four is the one nearest to it.
+  Eigen::Vector3d ref = std::abs(u.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  Eigen::Vector3d e1 = (ref - ref.dot(u) * u).normalized();
+  Eigen::Vector3d e2 = u.cross(e1);
+  Eigen::Vector3d ex = e1;
+  if (opt.manhattan_yaw) {
+    double cs = 0, sn = 0;
+    const double sv = std::sin(opt.horizontal_deg * kDeg);
+    for (const auto& p : planes) {
+      if (std::abs(p.normal.dot(u)) > sv) continue;
+      const double th = std::atan2(p.normal.dot(e2), p.normal.dot(e1));
+      cs += p.weight * std::cos(4 * th);
+      sn += p.weight * std::sin(4 * th);
+    }
+    if (cs != 0 || sn != 0) {
+      const double th = std::atan2(sn, cs) / 4;
+      ex = std::cos(th) * e1 + std::sin(th) * e2;
+    }
+  }
+  const Eigen::Vector3d ey = u.cross(ex);
+  al.rotation.row(0) = ex.transpose();
+  al.rotation.row(1) = ey.transpose();
+  al.rotation.row(2) = u.transpose();
+
+  // Floor: the lowest large horizontal plane below every camera.
+  const double tol = 3.0 * a.voxel;
+  const double ch = std::cos(opt.horizontal_deg * kDeg);
+  std::vector<double> cam_h;
+  if (cameras)
+    for (const auto& [id, im] : cameras->images) cam_h.push_back(u.dot(im.ProjectionCenter()));
+  const double lowest_cam = cam_h.empty() ? std::numeric_limits<double>::infinity()
+                                          : *std::min_element(cam_h.begin(), cam_h.end());
+  std::vector<const PlaneInfo*> horiz, below_cams;
+  for (const auto& p : planes)
+    if (std::abs(p.normal.dot(u)) >= ch) {
+      horiz.push_back(&p);
+      if (u.dot(p.centroid) < lowest_cam - tol) below_cams.push_back(&p);
+    }
+  if (below_cams.empty()) {
+    below_cams = horiz;
+    if (!cam_h.empty()) al.warnings.push_back("no horizontal plane lies below every camera");
+  }
+  double wmax = 0;
+  for (const auto* p : below_cams) wmax = std::max(wmax, p->weight);
+  const PlaneInfo* floor = nullptr;
+  for (const auto* p : below_cams)
+    if (p->weight >= 0.1 * wmax && (!floor || u.dot(p->centroid) < u.dot(floor->centroid))) floor = p;
+  // The floor's height: median over the voxels of every horizontal plane level with it (a floor
+  // seen in parts, between furniture).
+  std::vector<double> fh;
+  const double f0 = u.dot(floor->centroid);
+  double floor_weight = 0;
+  for (const auto* p : below_cams) {
+    if (std::abs(u.dot(p->centroid) - f0) > tol) continue;
+    floor_weight += p->weight;
+    for (int v : a.regions[static_cast<std::size_t>(p->region)].voxels)
+      fh.push_back(u.dot(a.voxels[static_cast<std::size_t>(v)].cast<double>()));
+  }
+  std::nth_element(fh.begin(), fh.begin() + static_cast<long>(fh.size() / 2), fh.end());
+  al.floor_offset = fh[fh.size() / 2];
+  std::size_t below = 0;
+  for (const auto& v : a.voxels)
+    if (u.dot(v.cast<double>()) < al.floor_offset - tol) ++below;
+  const double below_frac = static_cast<double>(below) / V;
+  al.floor_found = below_frac <= 0.03 && floor_weight >= 0.02 * V;
+  if (!al.floor_found)
+    al.warnings.push_back("no clear floor: using the lowest horizontal support (" +
+                          std::to_string(static_cast<int>(100 * below_frac)) + " % of the points lie below it)");
+
+  if (!cam_h.empty()) {
+    al.cameras = cam_h.size();
+    double sum = 0;
+    al.min_camera_height = std::numeric_limits<double>::infinity();
+    al.max_camera_height = -std::numeric_limits<double>::infinity();
+    for (double h : cam_h) {
+      const double z = h - al.floor_offset;
+      sum += z;
+      al.min_camera_height = std::min(al.min_camera_height, z);
+      al.max_camera_height = std::max(al.max_camera_height, z);
+    }
+    al.mean_camera_height = sum / static_cast<double>(cam_h.size());
+  }
+
+  // Confidence: floor evidence, agreement of cameras and planes (or the margin of the sign
+  // vote without cameras), and the share of the cloud the Manhattan planes explain.
+  double manhattan = 0;
+  const double sv = std::sin(opt.horizontal_deg * kDeg);
+  for (const auto& p : planes) {
+    const double d = std::abs(p.normal.dot(u));
+    if (d >= ch || d <= sv) manhattan += p.weight;
+  }
+  double conf = al.floor_found ? 1.0 : 0.5;
+  if (cam_up)
+    conf *= std::exp(-std::pow(al.camera_plane_angle_deg / 5.0, 2));
+  else
+    conf *= 0.5 + 0.5 * std::min(1.0, 2 * sign_margin);
+  conf *= std::min(1.0, 0.5 + manhattan / V);
+  al.confidence = std::clamp(conf, 0.0, 1.0);
+  return al;
+}
+
+AlignedScene AlignAndSegment(const PointCloud& cloud, const Reconstruction* cameras, const AlignOptions& align_options,
+                             const SegmentOptions& segment_options, const std::string& source) {
+  Progress progress("align", 3);
+  AlignedScene scene;
+  scene.alignment = EstimateAlignment(cloud, cameras, align_options, source);
+  progress.Advance();
+  scene.cloud = ApplyAlignment(cloud, scene.alignment);
+  progress.Advance();
+  SegmentOptions so = segment_options;
+  if (scene.alignment.cameras > 0) so.min_ceiling_height = std::max(so.min_ceiling_height, scene.alignment.max_camera_height);
+  scene.segmentation = SegmentPlanes(scene.cloud, so, source);
+  if (!scene.cloud.has_normals()) {
+    scene.cloud.normals = scene.segmentation.point_normals;
+    for (auto& n : scene.cloud.normals)
+      if (!n.allFinite()) n.setZero();
+  }
+  progress.Advance();
+  progress.Finish();
+  return scene;
+}
+
+void WriteAlignedScene(const std::filesystem::path& dir, const AlignedScene& scene) {
+  WriteAlignedOutputs(dir, scene.alignment, scene.cloud, scene.segmentation);
+}
+
+}  // namespace metricsfm

@@ -1,0 +1,81 @@
+#include "align_fixture.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace metricsfm::test {
+
+Similarity RandomSimilarity(std::mt19937_64& rng, double log10_lo, double log10_hi) {
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(log10_lo, log10_hi);
+  Similarity s;
+  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+  s.R = q.normalized().toRotationMatrix();
+  s.scale = std::pow(10.0, u(rng));
+  s.t = s.scale * 5.0 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  return s;
+}
+
+PointCloud Transform(const PointCloud& cloud, const Similarity& sim) {
+  PointCloud out = cloud;
+  for (auto& p : out.positions) p = sim.Apply(p.cast<double>()).cast<float>();
+  for (auto& n : out.normals) n = (sim.R * n.cast<double>()).cast<float>();
+  return out;
+}
+
+Reconstruction Transform(const Reconstruction& model, const Similarity& sim) {
+  Reconstruction out = model;
+  for (auto& [id, im] : out.images) {
+    const Eigen::Vector3d c = sim.Apply(im.ProjectionCenter());
+    const Eigen::Matrix3d R = im.RotationWorldToCamera() * sim.R.transpose();
+    im.qvec = RotationToQuaternion(R);
+    im.tvec = -R * c;
+  }
+  for (auto& [id, p] : out.points3D) p.xyz = sim.Apply(p.xyz);
+  return out;
+}
+
+SynthRoomInput MakeSynthRoom(std::uint64_t seed, double spacing, const Similarity& sim, double roll_jitter_deg) {
+  SynthConfig cfg = SynthPreset("default");
+  cfg.seed = seed;
+  cfg.roll_jitter_deg = roll_jitter_deg;
+  cfg.num_images = 30;
+  SynthRoomInput r;
+  r.scene = GenerateScene(cfg);
+  r.to_input = sim;
+  r.cloud = Transform(SampleScan(r.scene, spacing), sim);
+  r.cloud.normals.clear();  // a reconstruction's cloud comes without trustworthy normals
+  r.cloud.fields.clear();
+  Reconstruction truth;
+  truth.cameras[1] = r.scene.camera;
+  truth.cameras[1].camera_id = 1;
+  double h = 0;
+  std::uint32_t id = 1;
+  for (const auto& pose : r.scene.poses) {
+    Image im;
+    im.image_id = id++;
+    im.camera_id = 1;
+    im.name = pose.name;
+    const Eigen::Matrix3d R = pose.R_cam_to_world.transpose();
+    im.qvec = RotationToQuaternion(R);
+    im.tvec = -R * pose.center;
+    truth.images[im.image_id] = im;
+    h += pose.center.z();
+  }
+  r.mean_camera_height = h / static_cast<double>(r.scene.poses.size());
+  r.cameras = Transform(truth, sim);
+  r.true_up = sim.R * Eigen::Vector3d::UnitZ();
+  return r;
+}
+
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+double FloorError(const SynthRoomInput& room, const Alignment& al) {
+  const Eigen::Vector3d centre = room.to_input.Apply(Eigen::Vector3d(room.scene.width / 2, room.scene.depth / 2, 0));
+  const double height = al.Apply(centre).z();  // 0 when the floor is exact
+  return std::abs(height) / (room.to_input.scale * room.mean_camera_height);
+}
+
+}  // namespace metricsfm::test
