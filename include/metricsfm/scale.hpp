@@ -1,0 +1,137 @@
+// Metric scale from furniture heights (issue #6): the priors table and the estimator.
+//
+// The estimator works on the segments of an aligned cloud (z up, floor at z = 0, model units)
+// and finds the scale s (metres per model unit) under which the horizontal surfaces are the
+// heights furniture is: a likelihood over u = log s of a mixture of class priors plus a
+// background class for distractors. Several classes must agree at one s, so a wrong mode (chair
+// seats read as table tops) explains fewer segments than the right one: the ratios between
+// classes decide between modes. The chosen mode is then re-estimated by combining per-class
+// means (inverse variance, with a within-room correlation per class), which also gives sigma.
+//
+// The whole stage, estimate + Ceres refinement + writing WS/metric/, is ScaleAndApply in
+// metricsfm/refine.hpp.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "metricsfm/segment.hpp"
+
+namespace metricsfm {
+
+// ---------------------------------------------------------------- priors
+
+enum class PriorSurface { kHorizontal, kVerticalTop, kPoint };
+
+struct FurniturePrior {
+  std::string name;                 // "chair_seat", "table_top", ...
+  std::string description;
+  PriorSurface surface = PriorSurface::kHorizontal;
+  double mean = 0;                  // metres (after region selection)
+  double sd = 0;                    // metres, spread of one object
+  double lo = 0, hi = 0;            // typical range (metres), informative
+  std::vector<double> marks;        // discrete sizes (EN 1729); empty = one Gaussian
+  double mark_sd = 0;               // spread of one mark (metres)
+  double weight = 1;                // relative mixture weight
+  bool enabled = true;              // used by the estimator
+  std::string source;
+};
+
+struct PriorTable {
+  std::string region;               // the region that was selected
+  double background_weight = 0.4;   // mixture weight of the background class
+  std::vector<FurniturePrior> classes;
+  std::filesystem::path file;       // where it came from ("" = bundled)
+
+  const FurniturePrior* Find(const std::string& name) const;
+};
+
+// Parses a priors table (datasets/furniture_priors.json format, docs/scale.md) and selects
+// `region` ("" = the table's default_region): a class's region entry replaces its mean/sd.
+// `enable` names classes to use besides those marked "default": true. Every problem (bad JSON,
+// a missing key, sd <= 0, an unknown region or class) throws kBadInput naming `source`.
+PriorTable ParsePriors(const std::string& json_text, const std::string& source, const std::string& region,
+                       const std::vector<std::string>& enable = {});
+PriorTable LoadPriors(const std::filesystem::path& file, const std::string& region,
+                      const std::vector<std::string>& enable = {});
+// The table shipped in datasets/furniture_priors.json (compiled in).
+PriorTable BundledPriors(const std::string& region = "", const std::vector<std::string>& enable = {});
+const std::string& BundledPriorsJson();
+
+// ---------------------------------------------------------------- estimator
+
+struct ScaleContext {
+  bool floor_found = true;          // Alignment::floor_found
+  double ceiling_height = 0;        // model units above the floor; 0 = unknown
+  std::vector<double> camera_heights;  // model units above the floor (images), may be empty
+};
+
+struct ScaleOptions {
+  double class_correlation = 0.3;   // correlation of heights of one class within a room (0..1)
+  double min_mode_posterior = 0.6;  // refuse when the best mode holds less posterior than this
+  int min_assigned = 2;             // refuse when fewer segments fit a furniture class
+  double min_weight_points = 60;    // a segment with fewer points counts partially
+  std::size_t min_points = 12;      // segments with fewer points are ignored
+  bool require_floor = true;        // refuse when the alignment found no floor
+  bool use_room_priors = true;      // weak ceiling / camera height priors to rank modes
+  double grid_step = 0.0005;        // in log s
+};
+
+struct ScaleEvidence {
+  int segment = -1;                 // PlaneSegment::id
+  std::string cls;                  // class name, or "background"
+  double height_model = 0;          // measured height above the floor, model units
+  double height_m = 0;              // the same at the estimated scale
+  double prior_mean_m = 0;          // the assigned prior (mark) mean, 0 for background
+  double prior_sigma_m = 0;
+  double weight = 0;                // share of this segment in the estimate (sums to 1), 0 = unused
+};
+
+struct ScaleMode {
+  double scale = 0;
+  double posterior = 0;             // share of the posterior mass (modes sum to 1)
+  int assigned = 0;                 // segments that fit a class at this scale
+  std::string explanation;          // e.g. "3 chair_seat, 2 table_top"
+};
+
+struct ScaleEstimate {
+  double scale = 0;                 // metres per model unit
+  double rel_sigma = 0;             // sigma of s / s (= sigma of log s)
+  double lo95 = 0, hi95 = 0;        // 95 % interval of s
+  std::vector<ScaleEvidence> evidence;   // every candidate segment, assigned or not
+  std::vector<ScaleMode> modes;          // best first; modes[0] is the estimate's
+  std::string region;
+};
+
+// The furniture scale of `segments` (heights in model units). Throws kScaleUndetermined with a
+// message naming what is missing (no floor, no horizontal surfaces, nothing fits a prior, only
+// one segment fits, or several scales explain the heights equally well).
+ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const ScaleContext& context,
+                            const PriorTable& priors, const ScaleOptions& options = {});
+
+// One class's contribution to the combined estimate: the log ratios prior/measured of its
+// members. Exposed so that an oracle (true classes, true heights) combines exactly as the
+// estimator does.
+struct ClassGroup {
+  double prior_mean = 0, prior_sd = 0;  // metres
+  std::vector<double> heights;          // model units
+  std::vector<double> weights;          // one per height (1 if empty)
+  std::vector<double> meas_rel_sd;      // relative measurement sd per height (0 if empty)
+};
+struct CombinedScale {
+  double scale = 0, rel_sigma = 0;
+  std::vector<double> group_weight;     // share of each group (sums to 1)
+};
+// u = sum_k ubar_k / v_k / sum_k 1 / v_k with v_k = r_k^2 (rho + (1 - rho) / n_k) + meas^2 / n_k,
+// r_k = prior_sd / prior_mean. Empty groups are skipped; throws kScaleUndetermined if all are.
+CombinedScale CombineClassGroups(const std::vector<ClassGroup>& groups, double class_correlation);
+
+// The thesis's own averaging (Kadamen 2015, Tables 4.1 and 4.3): per class, scale = average
+// measured height / reference height; per room, the mean of its classes' scales; overall, the
+// mean of the rooms. (That "scale" is model/metric, the inverse of ours.)
+double ThesisClassScale(double measured_height, double reference_height);
+double ThesisRoomScale(const std::vector<std::pair<double, double>>& measured_and_reference);
+double ThesisOverallScale(const std::vector<double>& room_scales);
+
+}  // namespace metricsfm
