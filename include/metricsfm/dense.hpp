@@ -1,0 +1,140 @@
+// The dense stage: the sparse model's images undistorted by `colmap image_undistorter` into
+// WS/dense (COLMAP's undistorted workspace), a depth and a normal map per image, and
+// `colmap stereo_fusion` fusing them into WS/dense/fused.ply (xyz, normal, rgb).
+//
+// Depth maps come from our own CPU multi-view stereo (PatchMatch with slanted planes and NCC
+// over source views picked by sparse co-visibility and triangulation angle, at a reduced working
+// resolution, then multi-view geometric filtering), or from `colmap patch_match_stereo` when the
+// colmap binary has CUDA. Either way the maps are in COLMAP's format and names, so COLMAP's own
+// tools (and ours) read both.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "metricsfm/io/workspace.hpp"
+
+namespace metricsfm {
+
+// ---------------------------------------------------------------------------------------------
+// COLMAP's Mat<float> file (stereo/depth_maps/*.bin, stereo/normal_maps/*.bin): a text header
+// "width&height&channels&" followed by float32 little-endian values stored channel by channel
+// (planar): value(row, col, c) is at index c * width * height + row * width + col. Depth maps have
+// one channel (0 = no depth); normal maps three (unit normal in the camera frame, pointing
+// towards the camera).
+struct DenseMap {
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> data;
+
+  DenseMap() = default;
+  DenseMap(int w, int h, int c, float fill = 0.0f)
+      : width(w), height(h), channels(c), data(static_cast<std::size_t>(w) * h * c, fill) {}
+  float& at(int row, int col, int c = 0) {
+    return data[(static_cast<std::size_t>(c) * height + row) * width + col];
+  }
+  float at(int row, int col, int c = 0) const {
+    return data[(static_cast<std::size_t>(c) * height + row) * width + col];
+  }
+  bool operator==(const DenseMap&) const = default;
+};
+
+// Throws kBadInput naming the file for a malformed header or a size that disagrees with it.
+DenseMap ReadColmapMat(const std::filesystem::path& path);
+// Written atomically.
+void WriteColmapMat(const DenseMap& map, const std::filesystem::path& path);
+
+// Paths of COLMAP's undistorted workspace (`image_undistorter --output_type COLMAP`).
+struct DenseLayout {
+  std::filesystem::path root;  // WS/dense
+  std::filesystem::path images() const { return root / "images"; }
+  std::filesystem::path sparse() const { return root / "sparse"; }
+  std::filesystem::path stereo() const { return root / "stereo"; }
+  std::filesystem::path depth_maps() const { return root / "stereo" / "depth_maps"; }
+  std::filesystem::path normal_maps() const { return root / "stereo" / "normal_maps"; }
+  std::filesystem::path patch_match_cfg() const { return root / "stereo" / "patch-match.cfg"; }
+  std::filesystem::path fusion_cfg() const { return root / "stereo" / "fusion.cfg"; }
+  std::filesystem::path fused() const { return root / "fused.ply"; }
+  // <image>.<kind>.bin, kind "photometric" or "geometric" (image names may contain '/').
+  std::filesystem::path depth_map(const std::string& image, const std::string& kind) const {
+    return depth_maps() / (image + "." + kind + ".bin");
+  }
+  std::filesystem::path normal_map(const std::string& image, const std::string& kind) const {
+    return normal_maps() / (image + "." + kind + ".bin");
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Our CPU multi-view stereo on an undistorted workspace.
+struct MvsOptions {
+  int max_image_size = 400;     // working resolution: longer side in pixels (0 = as undistorted)
+  int num_sources = 4;          // source views per reference image
+  int best_sources = 2;         // the cost of a hypothesis is the mean of its best views' costs
+  int window_radius = 4;        // NCC window half size, in working pixels
+  int window_step = 2;          // sample every window_step pixels inside the window
+  int iterations = 3;           // PatchMatch red-black iterations
+  double min_triangulation_angle_deg = 3;  // source views need this median angle to the sparse points
+  double max_cost = 0.6;        // 1 - NCC above which a pixel gets no depth
+  double min_texture = 0.004;   // standard deviation of the window (grey 0..1) below which no depth
+  // Geometric filtering: a depth is kept when at least min_consistent source maps agree within
+  // max_reprojection_px (working pixels) after the round trip and max_relative_depth.
+  int min_consistent = 2;
+  double max_reprojection_px = 1.0;
+  double max_relative_depth = 0.01;
+  int threads = 0;              // 0 = all cores
+  unsigned seed = 1;            // random initialisation (deterministic per image)
+};
+
+struct MvsSummary {
+  std::size_t images = 0;
+  std::size_t valid_photometric = 0, valid_geometric = 0;  // pixels with a depth, all images
+  int width = 0, height = 0;    // working resolution of the first image
+  double stereo_seconds = 0, filter_seconds = 0;
+};
+
+// Reads <dense>/sparse and <dense>/images, computes a depth and normal map per image and writes
+// <image>.photometric.bin and <image>.geometric.bin (filtered) under <dense>/stereo, with
+// fusion.cfg listing every image. Throws kBadInput for a missing or unreadable workspace.
+MvsSummary ComputeDepthMaps(const std::filesystem::path& dense_dir, const MvsOptions& options);
+
+// ---------------------------------------------------------------------------------------------
+// The stage.
+enum class DenseBackend { kAuto, kCpu, kColmap };  // auto: COLMAP's when it has CUDA, else ours
+
+struct FusionOptions {          // passed to `colmap stereo_fusion` as --StereoFusion.*
+  int min_num_pixels = 3;
+  double max_reproj_error = 2;
+  double max_depth_error = 0.01;
+  double max_normal_error = 25;  // degrees; our normals are noisier than COLMAP's
+};
+
+struct DenseOptions {
+  DenseBackend backend = DenseBackend::kAuto;
+  std::filesystem::path images;   // the sparse stage's image folder; empty = read WS/ingest.json
+  int undistort_max_image_size = 0;  // image_undistorter --max_image_size (0 = full size)
+  int colmap_max_image_size = 800;   // patch_match_stereo --PatchMatchStereo.max_image_size
+  MvsOptions mvs;
+  FusionOptions fusion;
+  bool force = false;             // redo even when the outputs exist for the same inputs
+  int threads = 0;
+  std::string colmap;             // explicit binary, else $METRICSFM_COLMAP, else PATH
+  bool verbose = false;
+};
+
+struct DenseSummary {
+  std::string backend;            // "cpu" or "colmap"
+  std::size_t images = 0, fused_points = 0;
+  double seconds = 0, undistort_seconds = 0, stereo_seconds = 0, fusion_seconds = 0;
+  bool skipped = false;           // resumed: outputs existed for the same inputs and options
+};
+
+// WS/sparse/0 + images -> WS/dense (undistorted workspace, depth/normal maps) -> WS/dense/fused.ply.
+// Built in WS/dense.tmp and moved over WS/dense only when fusion produced points, so a failure
+// never destroys an earlier result. Records report.json "dense" {seconds, images, fused_points,
+// ...}. Throws kBadInput when the sparse model or the image folder is missing, kExternalTool when
+// backend kColmap is asked of a colmap without CUDA (or colmap fails), kReconstructionFailed when
+// fusion yields no points.
+DenseSummary ReconstructDense(const DenseOptions& options, Workspace& ws);
+
+}  // namespace metricsfm

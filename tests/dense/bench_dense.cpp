@@ -1,0 +1,80 @@
+// bench_dense: the dense stage on a reconstructed synthetic room, timed and scored.
+//   bench_dense WS DATASET PRESET SEED [key=value ...]
+// WS holds the sparse model of DATASET (made by `metricsfm synth --preset PRESET --seed SEED`
+// and `metricsfm reconstruct`). Keys: max_image_size, iterations, num_sources, best_sources,
+// window_radius, window_step, max_cost, min_texture, min_consistent, threads, images, width,
+// height (the synth overrides the dataset was made with), skip_dense=1 (score WS/dense/fused.ply).
+// Prints one line of figures; run it under /usr/bin/time -v for the peak memory.
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "dense_eval.hpp"
+#include "metricsfm/dense.hpp"
+#include "metricsfm/error.hpp"
+#include "metricsfm/io/point_cloud.hpp"
+#include "metricsfm/progress.hpp"
+
+using namespace metricsfm;
+namespace fs = std::filesystem;
+
+int main(int argc, char** argv) {
+  if (argc < 5) {
+    std::fprintf(stderr, "usage: bench_dense WS DATASET PRESET SEED [key=value ...]\n");
+    return 2;
+  }
+  try {
+    std::map<std::string, double> kv;
+    for (int i = 5; i < argc; ++i) {
+      const std::string a = argv[i];
+      const auto eq = a.find('=');
+      if (eq == std::string::npos) throw Error(ErrorKind::kUsage, "bad argument " + a);
+      kv[a.substr(0, eq)] = std::stod(a.substr(eq + 1));
+    }
+    auto get = [&](const char* k, double def) { return kv.count(k) ? kv[k] : def; };
+    DenseOptions opt;
+    opt.backend = DenseBackend::kCpu;
+    opt.force = true;
+    MvsOptions& m = opt.mvs;
+    m.max_image_size = int(get("max_image_size", m.max_image_size));
+    m.iterations = int(get("iterations", m.iterations));
+    m.num_sources = int(get("num_sources", m.num_sources));
+    m.best_sources = int(get("best_sources", m.best_sources));
+    m.window_radius = int(get("window_radius", m.window_radius));
+    m.window_step = int(get("window_step", m.window_step));
+    m.max_cost = get("max_cost", m.max_cost);
+    m.min_texture = get("min_texture", m.min_texture);
+    m.min_consistent = int(get("min_consistent", m.min_consistent));
+    m.max_relative_depth = get("max_relative_depth", m.max_relative_depth);
+    opt.fusion.min_num_pixels = int(get("min_num_pixels", opt.fusion.min_num_pixels));
+    opt.fusion.max_normal_error = get("max_normal_error", opt.fusion.max_normal_error);
+    opt.threads = int(get("threads", 0));
+    Workspace ws(argv[1]);
+    const fs::path dataset = argv[2];
+    SynthConfig cfg = SynthPreset(argv[3]);
+    cfg.seed = std::stoull(argv[4]);
+    cfg.num_images = int(get("images", cfg.num_images));
+    cfg.width = int(get("width", cfg.width));
+    cfg.height = int(get("height", cfg.height));
+
+    DenseSummary s;
+    if (get("skip_dense", 0) == 0) {
+      Progress::SetEnabled(false);
+      s = ReconstructDense(opt, ws);
+    }
+    const PointCloud fused = ReadPly(DenseLayout{ws.dense()}.fused());
+    const Reconstruction model = ReadModel(ws.sparse_model());
+    const test::DenseScore score =
+        test::ScoreDense(fused, model, dataset / "truth.json", ReadPly(dataset / "scan.ply"), GenerateScene(cfg));
+    const double n = double(std::max<std::size_t>(1, s.images));
+    std::printf("images=%zu dense_s=%.1f undistort_s=%.1f stereo_s=%.1f fusion_s=%.1f per_image_s=%.2f "
+                "stereo_per_image_s=%.2f %s\n",
+                s.images, s.seconds, s.undistort_seconds, s.stereo_seconds, s.fusion_seconds, s.seconds / n,
+                s.stereo_seconds / n, score.Text().c_str());
+    return 0;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "bench_dense: %s\n", e.what());
+    return ExitCode(e.kind());
+  }
+}

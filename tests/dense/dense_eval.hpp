@@ -1,0 +1,33 @@
+// Scoring a fused cloud against a synthetic room's truth (tests and bench_dense): the
+// similarity from reconstructed camera centres to truth.json's maps the cloud into metres, then
+// accuracy (fused points near the true surface) and completeness (visible scan points near a
+// fused point).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "metricsfm/io/point_cloud.hpp"
+#include "metricsfm/io/reconstruction.hpp"
+#include "metricsfm/synth.hpp"
+
+namespace metricsfm::test {
+
+struct DenseScore {
+  std::size_t fused = 0, scan_visible = 0;
+  double within_2cm = 0, within_5cm = 0;  // fractions of fused points
+  double completeness_5cm = 0;            // fraction of visible scan points with a fused point within 5 cm
+  double median_error_m = 0;
+  double fit_rms_m = 0, fit_scale = 0;    // camera-centre similarity
+  std::string Text() const;
+};
+
+// Camera centres of truth.json by image name.
+std::map<std::string, Eigen::Vector3d> TruthCenters(const std::filesystem::path& truth_json);
+
+// `scene` gives visibility (a scan point counts when some truth camera sees it unoccluded);
+// `scan` is the dataset's scan.ply (metres, with normals).
+DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, const std::filesystem::path& truth_json,
+                      const PointCloud& scan, const SynthScene& scene);
+
+}  // namespace metricsfm::test

@@ -1,0 +1,236 @@
+// The dense stage: COLMAP depth/normal map files, exact synthetic depths fused by the real
+// `colmap stereo_fusion`, our PatchMatch on a reconstructed generated room scored against the
+// room's truth, resume, and the failures.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../test_util.hpp"
+#include "dense_eval.hpp"
+#include "metricsfm/dense.hpp"
+#include "metricsfm/error.hpp"
+#include "metricsfm/io.hpp"
+#include "metricsfm/io/atomic_file.hpp"
+#include "metricsfm/progress.hpp"
+#include "metricsfm/sfm/colmap_runner.hpp"
+#include "metricsfm/sfm/reconstruct.hpp"
+#include "metricsfm/synth.hpp"
+#include "synth/tracer.hpp"
+
+using namespace metricsfm;
+namespace fs = std::filesystem;
+
+namespace {
+
+DenseMap Ramp(int w, int h, int c) {
+  DenseMap m(w, h, c);
+  for (int k = 0; k < c; ++k)
+    for (int r = 0; r < h; ++r)
+      for (int col = 0; col < w; ++col) m.at(r, col, k) = float(k * 1000 + r * 10 + col) + 0.25f;
+  return m;
+}
+
+// The truth of a generated scene as a COLMAP model (no points).
+Reconstruction TruthModel(const SynthScene& scene) {
+  Reconstruction model;
+  Camera cam = scene.camera;
+  cam.camera_id = 1;
+  model.cameras[1] = cam;
+  for (std::size_t i = 0; i < scene.poses.size(); ++i) {
+    const SynthCameraPose& p = scene.poses[i];
+    Image im;
+    im.image_id = std::uint32_t(i + 1);
+    im.camera_id = 1;
+    im.name = p.name;
+    const Eigen::Matrix3d R = p.R_cam_to_world.transpose();
+    im.qvec = RotationToQuaternion(R);
+    im.tvec = -R * p.center;
+    model.images[im.image_id] = im;
+  }
+  return model;
+}
+
+}  // namespace
+
+TEST(DenseMapFile, RoundTripInColmapLayout) {
+  test::TempDir dir;
+  const DenseMap normals = Ramp(5, 3, 3);
+  WriteColmapMat(normals, dir / "n.bin");
+  const std::string bytes = ReadFileToString(dir / "n.bin");
+  ASSERT_EQ(bytes.substr(0, 6), "5&3&3&");
+  ASSERT_EQ(bytes.size(), 6 + 5 * 3 * 3 * sizeof(float));
+  // Planar: channel 1, row 2, col 4 sits at index 1*15 + 2*5 + 4.
+  float v = 0;
+  std::memcpy(&v, bytes.data() + 6 + (15 + 10 + 4) * sizeof(float), sizeof(float));
+  EXPECT_EQ(v, 1000 + 20 + 4 + 0.25f);
+  EXPECT_EQ(ReadColmapMat(dir / "n.bin"), normals);
+
+  const DenseMap depth = Ramp(640, 480, 1);
+  WriteColmapMat(depth, dir / "d.bin");
+  EXPECT_EQ(ReadColmapMat(dir / "d.bin"), depth);
+}
+
+TEST(DenseMapFile, MalformedFilesAreNamed) {
+  test::TempDir dir;
+  WriteColmapMat(Ramp(4, 4, 1), dir / "d.bin");
+  std::string bytes = ReadFileToString(dir / "d.bin");
+  std::ofstream(dir / "short.bin", std::ios::binary) << bytes.substr(0, bytes.size() - 3);
+  std::ofstream(dir / "text.bin", std::ios::binary) << "hello world";
+  std::ofstream(dir / "zero.bin", std::ios::binary) << "0&4&1&";
+  EXPECT_NE(test::ErrorMessage([&] { ReadColmapMat(dir / "short.bin"); }).find("short.bin"), std::string::npos);
+  EXPECT_NE(test::ErrorMessage([&] { ReadColmapMat(dir / "short.bin"); }).find("bytes follow"), std::string::npos);
+  EXPECT_NE(test::ErrorMessage([&] { ReadColmapMat(dir / "text.bin"); }).find("not a COLMAP"), std::string::npos);
+  EXPECT_NE(test::ErrorMessage([&] { ReadColmapMat(dir / "zero.bin"); }).find("implausible"), std::string::npos);
+  test::ErrorMessage([&] { ReadColmapMat(dir / "missing.bin"); });
+}
+
+// Exact depths and normals ray-cast from the truth poses, written as geometric maps at half the
+// image size: COLMAP's own fusion must put every point on the true surface (this pins the file
+// layout, the map-to-image scaling and the pixel convention our stereo uses).
+TEST(DenseFusion, ExactSyntheticDepthsFuseOntoTheSurface) {
+  METRICSFM_REQUIRE_COLMAP();
+  Progress::SetEnabled(false);
+  test::TempDir dir;
+  SynthConfig cfg = SynthPreset("demo");
+  cfg.seed = 5;
+  cfg.num_images = 8;
+  cfg.width = 320;
+  cfg.height = 240;
+  cfg.supersample = 1;
+  WriteSynthDataset(cfg, dir / "scene");
+  const SynthScene scene = GenerateScene(cfg);
+  WriteModel(TruthModel(scene), dir / "truth_model", ModelFormat::kBinary);
+  const ColmapRunner colmap(dir / "log");
+  const DenseLayout layout{dir / "dense"};
+  colmap.Run("image_undistorter", "image_undistorter",
+             {"--image_path", (dir / "scene" / "images").string(), "--input_path", (dir / "truth_model").string(),
+              "--output_path", layout.root.string(), "--output_type", "COLMAP"});
+
+  const Reconstruction und = ReadModel(layout.sparse());
+  const synth::Tracer tracer(scene);
+  for (const auto& [id, im] : und.images) {
+    const Camera& cam = und.cameras.at(im.camera_id);
+    ASSERT_EQ(cam.model, CameraModelId::kPinhole);
+    const int w = int(cam.width) / 2, h = int(cam.height) / 2;
+    const double sx = double(w) / double(cam.width), sy = double(h) / double(cam.height);
+    const double fx = cam.params[0] * sx, fy = cam.params[1] * sy, cx = cam.params[2] * sx, cy = cam.params[3] * sy;
+    const Eigen::Matrix3d R = im.RotationWorldToCamera();
+    const Eigen::Vector3d C = im.ProjectionCenter();
+    DenseMap depth(w, h, 1), normal(w, h, 3);
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) {
+        const Eigen::Vector3d ray((c - cx) / fx, (r - cy) / fy, 1.0);  // z = 1: t is the depth
+        synth::Hit hit;
+        if (!tracer.Trace(C, R.transpose() * ray, hit)) continue;
+        depth.at(r, c) = float(hit.t);
+        Eigen::Vector3d n = R * hit.normal;
+        if (n.dot(ray) > 0) n = -n;
+        for (int k = 0; k < 3; ++k) normal.at(r, c, k) = float(n(k));
+      }
+    fs::create_directories(layout.depth_maps());
+    fs::create_directories(layout.normal_maps());
+    WriteColmapMat(depth, layout.depth_map(im.name, "geometric"));
+    WriteColmapMat(normal, layout.normal_map(im.name, "geometric"));
+  }
+  colmap.Run("stereo_fusion", "stereo_fusion",
+             {"--workspace_path", layout.root.string(), "--workspace_format", "COLMAP", "--input_type", "geometric",
+              "--output_path", layout.fused().string(), "--StereoFusion.min_num_pixels", "3"});
+  const PointCloud fused = ReadPly(layout.fused());
+  ASSERT_GT(fused.size(), 5000u);
+  EXPECT_TRUE(fused.has_normals());
+  EXPECT_TRUE(fused.has_colors());
+  const test::DenseScore score =
+      test::ScoreDense(fused, und, dir / "scene" / "truth.json", ReadPly(dir / "scene" / "scan.ply"), scene);
+  EXPECT_LT(score.fit_rms_m, 1e-6);
+  EXPECT_GT(score.within_2cm, 0.99) << score.Text();
+  EXPECT_LT(score.median_error_m, 0.005) << score.Text();
+}
+
+// The whole stage on a reconstructed generated room: our PatchMatch, fused by COLMAP, scored
+// against the truth; then resume, force, and a failed rerun that leaves the result in place.
+TEST(Dense, CpuStereoOnAReconstructedRoomMeetsTheAccuracyTargets) {
+  METRICSFM_REQUIRE_COLMAP();
+  Progress::SetEnabled(false);
+  test::TempDir dir;
+  SynthConfig cfg = SynthPreset("demo");
+  cfg.seed = 11;
+  cfg.width = 480;
+  cfg.height = 360;
+  WriteSynthDataset(cfg, dir / "scene");
+  ReconstructOptions ro;
+  ro.images = dir / "scene" / "images";
+  ro.features.max_features = 3000;
+  Workspace ws(dir / "ws");
+  ASSERT_GE(ReconstructSparse(ro, ws).registered, 25u);
+
+  DenseOptions opt;
+  opt.backend = DenseBackend::kCpu;
+  const DenseSummary s = ReconstructDense(opt, ws);
+  EXPECT_EQ(s.backend, "cpu");
+  EXPECT_FALSE(s.skipped);
+  EXPECT_GE(s.images, 25u);
+  const DenseLayout layout{ws.dense()};
+  const PointCloud fused = ReadPly(layout.fused());
+  EXPECT_EQ(fused.size(), s.fused_points);
+  EXPECT_TRUE(fused.has_normals() && fused.has_colors());
+  EXPECT_FALSE(fs::exists(ws.root() / "dense.tmp"));
+  const Reconstruction und = ReadModel(layout.sparse());
+  for (const auto& [id, im] : und.images) {
+    const DenseMap d = ReadColmapMat(layout.depth_map(im.name, "geometric"));
+    EXPECT_EQ(d.channels, 1);
+    EXPECT_EQ(ReadColmapMat(layout.normal_map(im.name, "geometric")).channels, 3);
+  }
+  const test::DenseScore score = test::ScoreDense(fused, ReadModel(ws.sparse_model()), dir / "scene" / "truth.json",
+                                                  ReadPly(dir / "scene" / "scan.ply"), GenerateScene(cfg));
+  std::printf("dense test room: %s\n", score.Text().c_str());
+  EXPECT_GE(score.within_2cm, 0.85) << score.Text();
+  EXPECT_GE(score.within_5cm, 0.95) << score.Text();
+  EXPECT_GE(score.completeness_5cm, 0.5) << score.Text();
+  {
+    std::ifstream report(ws.report());
+    const auto j = nlohmann::json::parse(report);
+    ASSERT_TRUE(j["stages"].contains("dense"));
+    EXPECT_EQ(j["stages"]["dense"]["fused_points"].get<double>(), double(s.fused_points));
+    EXPECT_EQ(j["stages"]["dense"]["images"].get<double>(), double(s.images));
+  }
+
+  // Same inputs: skipped, untouched.
+  const auto before = fs::last_write_time(layout.fused());
+  const DenseSummary again = ReconstructDense(opt, ws);
+  EXPECT_TRUE(again.skipped);
+  EXPECT_EQ(again.fused_points, s.fused_points);
+  EXPECT_EQ(fs::last_write_time(layout.fused()), before);
+
+  // Options that leave no depth at all: fusion yields nothing, a clear error, the earlier
+  // result stays.
+  DenseOptions none = opt;
+  none.mvs.max_cost = -1;
+  const std::string msg = test::ErrorMessage([&] { ReconstructDense(none, ws); }, ErrorKind::kReconstructionFailed);
+  EXPECT_NE(msg.find("no points"), std::string::npos) << msg;
+  EXPECT_EQ(ReadPly(layout.fused()).size(), s.fused_points);
+  EXPECT_FALSE(fs::exists(ws.root() / "dense.tmp"));
+}
+
+TEST(Dense, ErrorsWithoutASparseModelOrCuda) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  Workspace ws(dir / "ws");
+  DenseOptions opt;
+  const std::string msg = test::ErrorMessage([&] { ReconstructDense(opt, ws); });
+  EXPECT_NE(msg.find("no sparse model"), std::string::npos) << msg;
+
+  // A (tiny) model so that the backend check is reached.
+  Reconstruction model;
+  model.cameras[1] = MakeCamera(CameraModelId::kPinhole, 64, 48, 50);
+  model.cameras[1].camera_id = 1;
+  WriteModel(model, ws.sparse_model(), ModelFormat::kBinary);
+  fs::create_directories(dir / "images");
+  opt.images = dir / "images";
+  opt.backend = DenseBackend::kColmap;
+  if (ColmapRunner(ws.log_dir()).info().has_cuda) GTEST_SKIP() << "colmap has CUDA: the no-CUDA error cannot occur";
+  const std::string cuda = test::ErrorMessage([&] { ReconstructDense(opt, ws); }, ErrorKind::kExternalTool);
+  EXPECT_NE(cuda.find("without CUDA"), std::string::npos) << cuda;
+  opt.images = dir / "nowhere";
+  EXPECT_NE(test::ErrorMessage([&] { ReconstructDense(opt, ws); }).find("nowhere"), std::string::npos);
+}
