@@ -1,0 +1,176 @@
+// Evaluation of a metric model against a laser scan and/or reference camera poses (issue #7).
+//
+// The model is never rescaled before it is scored: it is registered to the reference by a
+// rigid motion only (from reference poses, a given transform, or FPFH + RANSAC), refined by
+// rigid point-to-plane ICP at shrinking radii, and its distances are measured as they are. The
+// scale error is its own figure: the scale a similarity fit of the camera centres would add
+// (with reference poses), or the scale a separate similarity ICP started from the rigid result
+// finds (cloud only); see docs/evaluation.md.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "metricsfm/io/point_cloud.hpp"
+
+namespace metricsfm {
+
+// ---------------------------------------------------------------------------------------------
+// Top-level entry: `metricsfm evaluate`.
+
+enum class InitialAlignment {
+  kAuto,       // poses when reference poses match the model's images, else features
+  kPoses,      // rigid fit of the model's camera centres to the reference poses
+  kTransform,  // EvalOptions::initial_transform
+  kFeatures,   // FPFH + RANSAC (rigid)
+  kIdentity,   // the model is already in the reference frame
+};
+
+struct EvalOptions {
+  std::filesystem::path workspace;        // scores WS/metric/ (fused.ply, the COLMAP model, transform.json)
+  std::filesystem::path model_dir;        // a COLMAP model in metres instead of WS/metric
+  std::filesystem::path cloud;            // a point cloud in metres instead of WS/metric/fused.ply
+  std::filesystem::path reference;        // the reference scan (PLY, PCD, XYZ/TXT, PTS, PTX, LAS)
+  std::filesystem::path reference_poses;  // COLMAP model folder, TUM trajectory, truth.json, Strecha gt folder
+  std::filesystem::path out;              // default WS/eval (or beside --cloud/--model: <it>_eval)
+  InitialAlignment initial = InitialAlignment::kAuto;
+  std::optional<Eigen::Matrix4d> initial_transform;  // model -> reference, rigid (kTransform)
+  // Reference units: 0 detects them (a reference about 1000x the model's size is refused as
+  // millimetres, 100x as centimetres); otherwise the factor that turns reference units into metres.
+  double reference_unit_scale = 0;
+  Eigen::Vector3d reference_up = Eigen::Vector3d::UnitZ();  // gravity up in the reference frame
+  double max_timestamp_gap_s = 0.1;  // TUM: largest distance to a trajectory sample when matching
+  std::vector<double> thresholds_m = {0.01, 0.02, 0.05, 0.10, 0.20, 0.50};
+  double icp_voxel_m = 0;  // 0: chosen from the scene size (about 1/300 of its diagonal, >= 1 cm)
+  bool write_report = true;  // report.html beside eval.json
+  int threads = 0;           // 0: all cores
+};
+
+struct DistanceStats {
+  std::size_t count = 0;
+  double mean = 0, median = 0, rms = 0, p95 = 0, max = 0;
+};
+
+// ETH3D convention: accuracy = share of model points within the threshold of the reference,
+// completeness = share of reference points within the threshold of the model, F1 their
+// harmonic mean.
+struct ThresholdScore {
+  double threshold_m = 0;
+  double accuracy = 0, completeness = 0, f1 = 0;
+};
+
+struct HeightComparison {
+  int segment = -1;
+  std::string cls;
+  double model_m = 0;  // height above the floor in the metric model
+  double reference_m = std::numeric_limits<double>::quiet_NaN();  // same surface in the reference
+};
+
+struct EvalResult {
+  std::string alignment;          // "poses", "transform", "features", "identity"
+  Eigen::Matrix4d model_to_reference = Eigen::Matrix4d::Identity();  // rigid, the scored registration
+  // Scale error: (model length / true length - 1) * 100. NaN when it could not be measured.
+  double scale_error_pct = std::numeric_limits<double>::quiet_NaN();
+  std::string scale_error_source;  // "poses" or "cloud"
+  double pose_scale_error_pct = std::numeric_limits<double>::quiet_NaN();
+  double cloud_scale_error_pct = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Matrix4d similarity_model_to_reference = Eigen::Matrix4d::Identity();  // with the scale
+  std::size_t matched_poses = 0;
+  double pose_rms_m = std::numeric_limits<double>::quiet_NaN();  // camera centres after the similarity
+  double gravity_error_deg = std::numeric_limits<double>::quiet_NaN();
+  double floor_offset_m = std::numeric_limits<double>::quiet_NaN();  // true floor height in the model frame
+  double reference_unit_scale = 1;
+  bool has_cloud = false;  // distances were measured
+  DistanceStats dist_model_to_reference;  // accuracy side: each model point to the reference
+  DistanceStats dist_reference_to_model;  // completeness side
+  std::vector<ThresholdScore> scores;
+  std::vector<HeightComparison> heights;
+  std::vector<std::string> warnings;
+  double icp_rms_m = std::numeric_limits<double>::quiet_NaN();
+  double seconds = 0;
+};
+
+// Reads the model and the references named by `options`, registers, scores, and writes
+// <out>/eval.json, <out>/distances.ply (the model with a "distance" scalar field, in the
+// reference frame) and <out>/report.html. Throws kUsage for missing options, kBadInput for
+// unreadable, empty, mis-scaled (millimetres) or non-overlapping inputs, naming the file.
+EvalResult Evaluate(const EvalOptions& options);
+
+// ---------------------------------------------------------------------------------------------
+// Building blocks (used by Evaluate, exposed for tests and other tools).
+
+// Reference clouds by extension: .ply, .pcd, .xyz/.txt/.csv (io), .pts (Leica: count line, then
+// x y z [intensity] [r g b]), .ptx (Leica scans with their 4x4 registration; zero points dropped),
+// .las (1.2-1.4, point formats 0-3). Empty files are refused.
+PointCloud ReadReferenceCloud(const std::filesystem::path& path);
+PointCloud ReadPts(const std::filesystem::path& path);
+PointCloud ReadPtx(const std::filesystem::path& path);
+PointCloud ReadLas(const std::filesystem::path& path);
+
+struct ReferencePose {
+  std::string name;  // image name ("" for TUM samples)
+  double timestamp = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_cam_to_world = Eigen::Matrix3d::Identity();
+};
+// A COLMAP model folder, a Strecha gt_dense_cameras folder (*.camera), a synthetic truth.json,
+// or a TUM trajectory (timestamp tx ty tz qx qy qz qw, camera to world).
+std::vector<ReferencePose> ReadReferencePoses(const std::filesystem::path& path);
+
+// Camera centres of the model matched to the reference: by image name, then by file stem, then
+// (references with timestamps) by the timestamp in the image's file name, interpolating the
+// trajectory. Returns pairs (model centre, reference centre) and their names.
+struct PoseMatch {
+  std::string name;
+  Eigen::Vector3d model = Eigen::Vector3d::Zero(), reference = Eigen::Vector3d::Zero();
+};
+std::vector<PoseMatch> MatchPoses(const std::vector<std::pair<std::string, Eigen::Vector3d>>& model_centres,
+                                  const std::vector<ReferencePose>& reference, double max_timestamp_gap_s);
+
+struct Similarity {
+  double scale = 1;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Matrix4d Matrix() const;
+};
+// Least squares (Umeyama) from -> to; with_scale = false gives the best rigid motion.
+Similarity FitTransform(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to,
+                        bool with_scale);
+
+// Distance from every query to its nearest point of `target`, by a k-d tree (PCL/FLANN), on
+// `threads` threads (0: all cores).
+std::vector<float> NearestDistances(const std::vector<Eigen::Vector3f>& queries,
+                                    const std::vector<Eigen::Vector3f>& target, int threads = 0);
+DistanceStats Summarize(std::vector<float> distances);
+
+struct IcpOptions {
+  std::vector<double> radii_m;  // correspondence radii, coarse to fine
+  int iterations_per_radius = 15;
+  bool estimate_scale = false;  // 7 DoF: also a scale about the model's centroid
+  int threads = 0;
+};
+struct IcpResult {
+  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();  // model -> reference (scale in the 3x3 if estimated)
+  double scale = 1;
+  double rms = 0;  // point-to-plane residual of the inliers at the last radius
+  double inlier_fraction = 0;
+};
+// Point-to-plane ICP of `model` onto `reference` (which must have normals), from `initial`.
+IcpResult RefineIcp(const std::vector<Eigen::Vector3f>& model, const PointCloud& reference,
+                    const Eigen::Matrix4d& initial, const IcpOptions& options);
+
+// Voxel-grid downsampling (one centroid per occupied voxel) and normals by PCL (k nearest).
+PointCloud Downsample(const PointCloud& cloud, double voxel);
+void EstimateNormals(PointCloud& cloud, double radius, int threads = 0);
+
+// Rigid model -> reference by FPFH features and RANSAC on clouds downsampled at `voxel`.
+// Throws kBadInput when no consistent alignment is found.
+Eigen::Matrix4d AlignByFeatures(const PointCloud& model, const PointCloud& reference, double voxel,
+                                int threads = 0);
+
+}  // namespace metricsfm

@@ -1,0 +1,26 @@
+// Self-contained HTML reports (issue #7): inline CSS and SVG, no scripts, no network, so a page
+// opens from disk anywhere. Built from the JSON files the stages write, so a report can be
+// rebuilt at any time without rerunning anything.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace metricsfm {
+
+// The evaluation page from eval.json (as Evaluate writes it): summary table, distance
+// statistics and F-scores, the model's height histogram with the fitted classes, furniture
+// tops against the reference, distance histograms, cumulative accuracy / completeness curves,
+// per-stage timings, warnings. Written atomically to `html`. Throws kBadInput naming eval.json
+// when it is unreadable.
+void WriteEvalReport(const std::filesystem::path& eval_json, const std::filesystem::path& html);
+std::string RenderEvalReport(const std::string& eval_json_text, const std::string& source = "eval.json");
+
+// The run page WS/report.html from WS/report.json (stages, timings, counts, warnings),
+// WS/metric/transform.json (scale, 95 % interval, status, evidence) and WS/aligned/segments.json
+// (height histogram of horizontal surfaces with the classes chosen). Each file may be absent:
+// the page says what is missing (e.g. "scale not determined"). Returns the page's path.
+std::filesystem::path WriteRunReport(const std::filesystem::path& workspace);
+std::string RenderRunReport(const std::filesystem::path& workspace);
+
+}  // namespace metricsfm

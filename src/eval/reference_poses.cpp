@@ -1,0 +1,214 @@
+// Reference camera poses (COLMAP model, Strecha gt_dense_cameras, synthetic truth.json, TUM
+// trajectory), matching them to the model's images, and the rigid / similarity fits.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "metricsfm/error.hpp"
+#include "metricsfm/eval.hpp"
+#include "metricsfm/io/atomic_file.hpp"
+#include "metricsfm/io/reconstruction.hpp"
+
+namespace fs = std::filesystem;
+
+namespace metricsfm {
+namespace {
+
+std::string FileName(const std::string& name) { return fs::path(name).filename().string(); }
+std::string Stem(const std::string& name) { return fs::path(name).stem().string(); }
+
+// "1341847980.722988.png" -> 1341847980.722988; NaN when the stem is not one number.
+double TimestampOf(const std::string& name) {
+  const std::string s = Stem(name);
+  double t = 0;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), t);
+  if (ec != std::errc() || p != s.data() + s.size()) return std::numeric_limits<double>::quiet_NaN();
+  return t;
+}
+
+std::vector<ReferencePose> ReadColmapPoses(const fs::path& dir) {
+  const Reconstruction model = ReadModel(dir);
+  std::vector<ReferencePose> poses;
+  for (const auto& [id, image] : model.images) {
+    ReferencePose p;
+    p.name = image.name;
+    p.center = image.ProjectionCenter();
+    p.R_cam_to_world = image.RotationWorldToCamera().transpose();
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+// Strecha's *.camera: K (3 rows), distortion (1 row), R (3 rows, camera axes as columns: the
+// projection is K [R^T | -R^T C]), C (1 row), width height.
+std::vector<ReferencePose> ReadStrechaPoses(const fs::path& dir) {
+  std::vector<ReferencePose> poses;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".camera") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    std::ifstream in(f);
+    std::vector<double> v;
+    double x;
+    while (in >> x) v.push_back(x);
+    if (v.size() < 3 * 3 + 3 + 9 + 3) ThrowBadInput(f.string(), "", "expected K, distortion, R, C in a Strecha .camera file");
+    ReferencePose p;
+    p.name = f.stem().string();  // "0000.jpg.camera" -> "0000.jpg"
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) p.R_cam_to_world(r, c) = v[static_cast<std::size_t>(12 + 3 * r + c)];
+    p.center = Eigen::Vector3d(v[21], v[22], v[23]);
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+std::vector<ReferencePose> ReadTruthPoses(const fs::path& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ReadFileToString(path));
+  } catch (const nlohmann::json::exception& e) {
+    ThrowBadInput(path.string(), "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.contains("images") || !j["images"].is_array())
+    ThrowBadInput(path.string(), "", "no \"images\" array (expected a metricsfm synthetic truth.json)");
+  std::vector<ReferencePose> poses;
+  try {
+    for (const auto& im : j["images"]) {
+      ReferencePose p;
+      p.name = im.at("name").get<std::string>();
+      p.timestamp = im.value("timestamp", std::numeric_limits<double>::quiet_NaN());
+      const auto& c2w = im.at("camera_to_world");
+      for (int r = 0; r < 3; ++r) {
+        p.center[r] = c2w.at("translation").at(static_cast<std::size_t>(r)).get<double>();
+        for (int c = 0; c < 3; ++c)
+          p.R_cam_to_world(r, c) = c2w.at("rotation").at(static_cast<std::size_t>(r)).at(static_cast<std::size_t>(c)).get<double>();
+      }
+      poses.push_back(p);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    ThrowBadInput(path.string(), "images", std::string("bad pose: ") + e.what());
+  }
+  return poses;
+}
+
+std::vector<ReferencePose> ReadTumPoses(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) ThrowBadInput(path.string(), "", "cannot open for reading");
+  std::vector<ReferencePose> poses;
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream s(line);
+    double v[8];
+    for (double& x : v)
+      if (!(s >> x)) ThrowBadInput(path.string(), "line " + std::to_string(line_no), "expected 'timestamp tx ty tz qx qy qz qw'");
+    ReferencePose p;
+    p.timestamp = v[0];
+    p.center = Eigen::Vector3d(v[1], v[2], v[3]);
+    Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
+    if (std::abs(q.norm() - 1.0) > 0.01) ThrowBadInput(path.string(), "line " + std::to_string(line_no), "quaternion is not unit length");
+    p.R_cam_to_world = q.normalized().toRotationMatrix();
+    poses.push_back(p);
+  }
+  std::sort(poses.begin(), poses.end(), [](const auto& a, const auto& b) { return a.timestamp < b.timestamp; });
+  return poses;
+}
+
+}  // namespace
+
+std::vector<ReferencePose> ReadReferencePoses(const fs::path& path) {
+  if (!fs::exists(path)) ThrowBadInput(path.string(), "", "no such reference poses file or folder");
+  std::vector<ReferencePose> poses;
+  if (fs::is_directory(path)) {
+    if (HasModel(path)) {
+      poses = ReadColmapPoses(path);
+    } else {
+      bool strecha = false;
+      for (const auto& e : fs::directory_iterator(path))
+        if (e.path().extension() == ".camera") strecha = true;
+      if (!strecha) ThrowBadInput(path.string(), "", "neither a COLMAP model nor a folder of Strecha .camera files");
+      poses = ReadStrechaPoses(path);
+    }
+  } else if (path.extension() == ".json") {
+    poses = ReadTruthPoses(path);
+  } else {
+    poses = ReadTumPoses(path);
+  }
+  if (poses.empty()) ThrowBadInput(path.string(), "", "no poses");
+  return poses;
+}
+
+std::vector<PoseMatch> MatchPoses(const std::vector<std::pair<std::string, Eigen::Vector3d>>& model_centres,
+                                  const std::vector<ReferencePose>& reference, double max_gap) {
+  std::map<std::string, const ReferencePose*> by_name, by_file, by_stem;
+  std::vector<const ReferencePose*> timed;
+  for (const auto& p : reference) {
+    if (!p.name.empty()) {
+      by_name[p.name] = &p;
+      by_file[FileName(p.name)] = &p;
+      by_stem[Stem(p.name)] = &p;
+    }
+    if (std::isfinite(p.timestamp) && p.name.empty()) timed.push_back(&p);
+  }
+  std::vector<PoseMatch> matches;
+  for (const auto& [name, centre] : model_centres) {
+    const ReferencePose* ref = nullptr;
+    if (auto it = by_name.find(name); it != by_name.end()) ref = it->second;
+    else if (auto it2 = by_file.find(FileName(name)); it2 != by_file.end()) ref = it2->second;
+    else if (auto it3 = by_stem.find(Stem(name)); it3 != by_stem.end()) ref = it3->second;
+    if (ref) {
+      matches.push_back({name, centre, ref->center});
+      continue;
+    }
+    const double t = TimestampOf(name);
+    if (!std::isfinite(t) || timed.empty()) continue;
+    auto it = std::lower_bound(timed.begin(), timed.end(), t, [](const ReferencePose* p, double x) { return p->timestamp < x; });
+    if (it == timed.end()) {
+      if (t - timed.back()->timestamp <= max_gap) matches.push_back({name, centre, timed.back()->center});
+    } else if (it == timed.begin()) {
+      if ((*it)->timestamp - t <= max_gap) matches.push_back({name, centre, (*it)->center});
+    } else {
+      const ReferencePose* a = *(it - 1);
+      const ReferencePose* b = *it;
+      if (b->timestamp - a->timestamp > 2 * max_gap) continue;  // a hole in the trajectory
+      const double w = (t - a->timestamp) / std::max(1e-12, b->timestamp - a->timestamp);
+      matches.push_back({name, centre, (1 - w) * a->center + w * b->center});
+    }
+  }
+  return matches;
+}
+
+Eigen::Matrix4d Similarity::Matrix() const {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  M.block<3, 3>(0, 0) = scale * R;
+  M.block<3, 1>(0, 3) = t;
+  return M;
+}
+
+Similarity FitTransform(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to,
+                        bool with_scale) {
+  if (from.size() != to.size() || from.size() < 3)
+    throw Error(ErrorKind::kBadInput, "fitting a transform needs at least 3 matched points, got " + std::to_string(std::min(from.size(), to.size())));
+  Eigen::Matrix3Xd A(3, static_cast<Eigen::Index>(from.size())), B = A;
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    A.col(static_cast<Eigen::Index>(i)) = from[i];
+    B.col(static_cast<Eigen::Index>(i)) = to[i];
+  }
+  const Eigen::Matrix4d T = Eigen::umeyama(A, B, with_scale);
+  Similarity s;
+  s.scale = T.block<3, 3>(0, 0).col(0).norm();
+  s.R = T.block<3, 3>(0, 0) / s.scale;
+  s.t = T.block<3, 1>(0, 3);
+  return s;
+}
+
+}  // namespace metricsfm

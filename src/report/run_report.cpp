@@ -1,0 +1,158 @@
+// The run page WS/report.html, from the workspace's JSON files; each may be absent.
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "html.hpp"
+#include "metricsfm/error.hpp"
+#include "metricsfm/io/atomic_file.hpp"
+#include "metricsfm/report.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace metricsfm {
+namespace {
+
+json ReadOptional(const fs::path& p, std::vector<std::string>& problems) {
+  if (!fs::exists(p)) return nullptr;
+  try {
+    return json::parse(ReadFileToString(p));
+  } catch (const std::exception& e) {
+    problems.push_back(p.filename().string() + " is not readable JSON: ignored");
+    return nullptr;
+  }
+}
+
+double Get(const json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return std::nan("");
+  return j[key].get<double>();
+}
+
+}  // namespace
+
+std::string RenderRunReport(const fs::path& ws) {
+  using namespace report;
+  if (!fs::is_directory(ws)) ThrowBadInput(ws.string(), "", "no such workspace folder");
+  std::vector<std::string> problems;
+  const json rep = ReadOptional(ws / "report.json", problems);
+  const json tr = ReadOptional(ws / "metric" / "transform.json", problems);
+  const json seg = ReadOptional(ws / "aligned" / "segments.json", problems);
+  const json ev = ReadOptional(ws / "eval" / "eval.json", problems);
+  std::string b = "<h1>metricsfm run report</h1><p>Workspace: <code>" + Escape(ws.string()) + "</code></p>";
+
+  // Scale first: it is what the run is for.
+  b += "<h2>Metric scale</h2>";
+  const std::string status = tr.is_object() ? tr.value("status", "") : "";
+  const double scale = Get(tr, "scale");
+  if (!tr.is_object()) {
+    b += "<p class='bad' id='scale'>Scale not determined: WS/metric/transform.json is absent (the scale stage did not run or failed).</p>";
+  } else if (status == "undetermined" || !std::isfinite(scale) || scale <= 0) {
+    b += "<p class='bad' id='scale'>Scale undetermined" + (status.empty() ? std::string() : " (status: " + Escape(status) + ")") +
+         ": the furniture evidence did not fix the metric scale.</p>";
+  } else {
+    std::string interval = "n/a";
+    if (tr.contains("scale_interval95") && tr["scale_interval95"].size() == 2)
+      interval = Num(tr["scale_interval95"][0].get<double>(), "%.5g") + " - " + Num(tr["scale_interval95"][1].get<double>(), "%.5g");
+    const double sig = Get(tr, "scale_sigma");
+    b += KeyValueTable({{"scale (metres per model unit)", "<b id='scale'>" + Num(scale, "%.5g") + "</b>"},
+                        {"sigma", Num(sig, "%.3g") + " (" + Num(sig / scale * 100, "%.2f") + " %)"},
+                        {"95 % interval", interval},
+                        {"status", Escape(status)},
+                        {"priors region", Escape(tr.value("region", ""))}},
+                       "scale-table");
+    if (tr.contains("alternatives") && tr["alternatives"].is_array() && !tr["alternatives"].empty()) {
+      b += "<table id='alternatives'><tr><th>alternative scale</th><th>posterior</th></tr>";
+      for (const auto& a : tr["alternatives"])
+        b += "<tr><td class='num'>" + Num(Get(a, "scale"), "%.5g") + "</td><td class='num'>" + Num(Get(a, "posterior"), "%.3f") + "</td></tr>";
+      b += "</table>";
+    }
+  }
+
+  // Height histogram of the horizontal segments, in metres when the scale is known.
+  b += "<h2>Heights of horizontal surfaces</h2>";
+  const bool metric = std::isfinite(scale) && scale > 0 && status != "undetermined";
+  if (seg.is_object() && seg.contains("segments")) {
+    std::vector<double> heights, weights;
+    for (const auto& s : seg["segments"]) {
+      if (s.value("class", "") != "horizontal" || s.value("is_floor", false) || s.value("is_ceiling", false)) continue;
+      const double h = Get(s, "height");
+      if (!std::isfinite(h)) continue;
+      heights.push_back(metric ? h * scale : h);
+      const double n = Get(s, "num_points");
+      weights.push_back(std::isfinite(n) ? n : 1.0);
+    }
+    double hmax = metric ? 2.5 : 0;
+    if (!metric)
+      for (double h : heights) hmax = std::max(hmax, 1.1 * h);
+    if (hmax <= 0) hmax = 1;
+    const double bin = metric ? 0.02 : hmax / 100;
+    std::vector<double> counts(static_cast<std::size_t>(std::ceil(hmax / bin)), 0.0);
+    for (std::size_t i = 0; i < heights.size(); ++i)
+      if (heights[i] >= 0 && heights[i] < hmax) counts[std::min(counts.size() - 1, static_cast<std::size_t>(heights[i] / bin))] += weights[i];
+    std::vector<Marker> marks;
+    std::string table = "<table id='evidence'><tr><th>segment</th><th>class</th><th>height (cm)</th><th>prior (cm)</th><th>weight</th></tr>";
+    if (tr.is_object() && tr.contains("evidence"))
+      for (const auto& e : tr["evidence"]) {
+        const std::string cls = e.value("class", "");
+        if (e.value("weight", 0.0) > 0 && cls != "background") marks.push_back({metric ? Get(e, "height_m") * 100 : Get(e, "height_model"), cls});
+        table += "<tr><td>" + Num(Get(e, "segment"), "%.0f") + "</td><td>" + Escape(cls) + "</td><td class='num'>" + Num(Get(e, "height_m") * 100, "%.1f") +
+                 "</td><td class='num'>" + Num(Get(e, "prior_mean_m") * 100, "%.1f") + " +- " + Num(Get(e, "prior_sigma_m") * 100, "%.1f") +
+                 "</td><td class='num'>" + Num(Get(e, "weight"), "%.3f") + "</td></tr>";
+      }
+    b += BarChart(counts, 0, metric ? bin * 100 : bin, metric ? "height above the floor (cm)" : "height above the floor (model units)",
+                  "points in segments", marks, "#7a5ab5");
+    if (!marks.empty()) b += table + "</table>";
+    else b += "<p class='note'>No furniture classes were chosen.</p>";
+  } else {
+    b += "<p class='note'>No horizontal segments (WS/aligned/segments.json is absent).</p>";
+  }
+
+  b += "<h2>Stages</h2>";
+  if (rep.is_object() && rep.contains("stages") && rep["stages"].is_object() && !rep["stages"].empty()) {
+    std::vector<std::string> labels;
+    std::vector<double> secs;
+    double total = 0;
+    b += "<table id='stages'><tr><th>stage</th><th>seconds</th><th>counts</th></tr>";
+    for (const auto& [name, fig] : rep["stages"].items()) {
+      std::string counts;
+      for (const auto& [k, v] : fig.items())
+        if (k != "seconds" && v.is_number()) counts += Escape(k) + " " + Num(v.get<double>(), "%.6g") + "; ";
+      const double s = Get(fig, "seconds");
+      b += "<tr><td>" + Escape(name) + "</td><td class='num'>" + Num(s, "%.1f") + "</td><td>" + counts + "</td></tr>";
+      labels.push_back(name);
+      secs.push_back(std::isfinite(s) ? s : 0);
+      total += std::isfinite(s) ? s : 0;
+    }
+    b += "<tr><th>total</th><td class='num'>" + Num(total, "%.1f") + "</td><td></td></tr></table>" + HBarChart(labels, secs, "s");
+  } else {
+    b += "<p class='note'>No stages recorded (WS/report.json is absent).</p>";
+  }
+
+  if (ev.is_object()) {
+    b += "<h2>Evaluation</h2><p>Scale error " + Num(Get(ev, "scale_error_pct"), "%+.2f") + " %, gravity error " + Num(Get(ev, "gravity_error_deg"), "%.2f") +
+         " deg (details: <a href='eval/report.html'>eval/report.html</a>).</p>";
+  }
+
+  std::vector<std::string> warnings = problems;
+  if (rep.is_object() && rep.contains("warnings"))
+    for (const auto& w : rep["warnings"])
+      if (w.is_string()) warnings.push_back(w.get<std::string>());
+  b += "<h2>Warnings</h2>";
+  if (warnings.empty()) {
+    b += "<p>None.</p>";
+  } else {
+    b += "<ul id='warnings'>";
+    for (const auto& w : warnings) b += "<li>" + Escape(w) + "</li>";
+    b += "</ul>";
+  }
+  return Page("metricsfm run report", b);
+}
+
+fs::path WriteRunReport(const fs::path& ws) {
+  const std::string page = RenderRunReport(ws);
+  const fs::path out = ws / "report.html";
+  WriteFileAtomically(out, [&](std::ofstream& f) { f << page; }, false);
+  return out;
+}
+
+}  // namespace metricsfm

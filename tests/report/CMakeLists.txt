@@ -1,0 +1,1 @@
+metricsfm_add_test(test_report SOURCES test_report.cpp DEPS metricsfm_report metricsfm_eval nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
