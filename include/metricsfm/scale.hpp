@@ -33,6 +33,7 @@ struct FurniturePrior {
   double lo = 0, hi = 0;            // typical range (metres), informative
   std::vector<double> marks;        // discrete sizes (EN 1729); empty = one Gaussian
   double mark_sd = 0;               // spread of one mark (metres)
+  double min_length = 0, min_width = 0;  // smallest plausible surface (metres), 0 = any
   double weight = 1;                // relative mixture weight
   bool enabled = true;              // used by the estimator
   std::string source;
@@ -122,6 +123,9 @@ struct ClassGroup {
 struct CombinedScale {
   double scale = 0, rel_sigma = 0;
   std::vector<double> group_weight;     // share of each group (sums to 1)
+  std::vector<double> group_scale;      // each group's own scale (0 for empty groups)
+  double chi2 = 0;                      // sum over groups of (log scale_k - log scale)^2 / v_k
+  int dof = 0;                          // groups used - 1
 };
 // u = sum_k ubar_k / v_k / sum_k 1 / v_k with v_k = r_k^2 (rho + (1 - rho) / n_k) + meas^2 / n_k,
 // r_k = prior_sd / prior_mean. Empty groups are skipped; throws kScaleUndetermined if all are.

@@ -13,7 +13,8 @@ CombinedScale CombineClassGroups(const std::vector<ClassGroup>& groups, double r
   CombinedScale out;
   out.group_weight.assign(groups.size(), 0.0);
   double sum_w = 0, sum_wu = 0;
-  std::vector<double> info(groups.size(), 0.0);
+  std::vector<double> info(groups.size(), 0.0), ubar(groups.size(), 0.0);
+  out.group_scale.assign(groups.size(), 0.0);
   for (std::size_t k = 0; k < groups.size(); ++k) {
     const ClassGroup& g = groups[k];
     double n = 0, su = 0, smeas = 0;
@@ -30,13 +31,20 @@ CombinedScale CombineClassGroups(const std::vector<ClassGroup>& groups, double r
     const double v = r * r * (rho + (1 - rho) / n) + (smeas / n) / n;
     info[k] = 1.0 / v;
     sum_w += info[k];
-    sum_wu += info[k] * su / n;
+    ubar[k] = su / n;
+    out.group_scale[k] = std::exp(ubar[k]);
+    sum_wu += info[k] * ubar[k];
+    ++out.dof;
   }
   if (sum_w <= 0) throw Error(ErrorKind::kScaleUndetermined, "no furniture evidence to combine");
   const double u = sum_wu / sum_w;
   out.scale = std::exp(u);
   out.rel_sigma = std::sqrt(1.0 / sum_w);
-  for (std::size_t k = 0; k < groups.size(); ++k) out.group_weight[k] = info[k] / sum_w;
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    out.group_weight[k] = info[k] / sum_w;
+    out.chi2 += info[k] * (ubar[k] - u) * (ubar[k] - u);
+  }
+  out.dof -= 1;
   return out;
 }
 

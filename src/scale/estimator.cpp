@@ -21,6 +21,10 @@ constexpr double kCeilingLogSd = 0.18;
 constexpr double kCameraLogMean = 0.371563556432483;      // log 1.45 m
 constexpr double kCameraLogSd = 0.25;
 constexpr double kGate = 3.0;  // a segment is assigned only within 3 sigma of a prior
+// A segment smaller than 0.75 x a class's min_size at the candidate scale (occlusion allowed
+// for) is unlikely to be that class: its density is multiplied by 0.02.
+constexpr double kSizeSlack = 0.75;
+const double kLogSmall = std::log(0.02);
 
 struct Observation {
   int segment = -1;
@@ -28,6 +32,7 @@ struct Observation {
   double log_h = 0;
   double weight = 1;
   double meas = 0;        // relative measurement sd
+  double length = 0, width = 0;  // extent of the surface (model units), 0 = unknown
 };
 
 struct Component {          // one Gaussian in log height: a class, or one mark of a class
@@ -35,7 +40,15 @@ struct Component {          // one Gaussian in log height: a class, or one mark 
   double mean = 0, sd = 0;  // metres
   double log_mean = 0, rel_sd = 0;
   double pi = 0;            // mixture weight
+  double min_length = 0, min_width = 0;  // metres
 };
+
+// log of the size factor of observation o for component c at scale exp(u).
+double SizeTerm(const Observation& o, const Component& c, double s) {
+  if (o.length <= 0) return 0;
+  if (o.length * s < kSizeSlack * c.min_length || o.width * s < kSizeSlack * c.min_width) return kLogSmall;
+  return 0;
+}
 
 double LogNormalPdf(double x, double m, double s) {
   const double z = (x - m) / s;
@@ -63,11 +76,12 @@ class Mixture {
   double LogLikelihood(double u) const {
     double sum = 0;
     std::vector<double> terms(comps_.size());
+    const double s = std::exp(u);
     for (const auto& o : obs_) {
       double best = log_bg_;
       for (std::size_t j = 0; j < comps_.size(); ++j) {
         const Component& c = comps_[j];
-        terms[j] = std::log(c.pi) + LogNormalPdf(u + o.log_h, c.log_mean, Sd(o, c));
+        terms[j] = std::log(c.pi) + LogNormalPdf(u + o.log_h, c.log_mean, Sd(o, c)) + SizeTerm(o, c, s);
         best = std::max(best, terms[j]);
       }
       double acc = std::exp(log_bg_ - best);
@@ -91,7 +105,7 @@ class Mixture {
       const Component& c = comps_[j];
       const double s = Sd(o, c);
       if (std::abs(u + o.log_h - c.log_mean) > kGate * s) continue;
-      const double t = std::log(c.pi) + LogNormalPdf(u + o.log_h, c.log_mean, s);
+      const double t = std::log(c.pi) + LogNormalPdf(u + o.log_h, c.log_mean, s) + SizeTerm(o, c, std::exp(u));
       if (t > best_t) {
         best_t = t;
         best = static_cast<int>(j);
@@ -168,7 +182,8 @@ Refined RefineMode(const Mixture& mix, const std::vector<FurniturePrior>& classe
       for (std::size_t i : members[keys[g]]) n += obs[i].weight;
       for (std::size_t i : members[keys[g]]) r.obs_weight[i] = cs.group_weight[g] * obs[i].weight / n;
     }
-    r.rel_sigma = cs.rel_sigma;
+    // Classes that disagree more than their priors allow widen the interval (Birge ratio).
+    r.rel_sigma = cs.rel_sigma * (cs.dof > 0 ? std::sqrt(std::max(1.0, cs.chi2 / cs.dof)) : 1.0);
     const bool settled = assign == r.assignment && std::abs(u_new - r.u) < 1e-9;
     r.assignment = assign;
     r.u = u_new;
@@ -210,10 +225,11 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
     const double pi = (1 - priors.background_weight) * c.weight / total_w;
     auto& out = c.surface == PriorSurface::kVerticalTop ? door_comps : horizontal_comps;
     if (c.marks.empty()) {
-      out.push_back({static_cast<int>(k), c.mean, c.sd, std::log(c.mean), c.sd / c.mean, pi});
+      out.push_back({static_cast<int>(k), c.mean, c.sd, std::log(c.mean), c.sd / c.mean, pi, c.min_length, c.min_width});
     } else {
       for (double m : c.marks)
-        out.push_back({static_cast<int>(k), m, c.mark_sd, std::log(m), c.mark_sd / m, pi / c.marks.size()});
+        out.push_back({static_cast<int>(k), m, c.mark_sd, std::log(m), c.mark_sd / m, pi / c.marks.size(), c.min_length,
+                       c.min_width});
     }
   }
 
@@ -229,6 +245,8 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
     if (s.kind == SegmentClass::kHorizontal && s.height > 0) {
       if (ctx.ceiling_height > 0 && s.height > 0.97 * ctx.ceiling_height) continue;
       o.height = s.height;
+      o.length = s.extent[0];
+      o.width = s.extent[1];
       o.meas = std::min(0.05, 0.5 * s.height_spread / s.height) + 0.002;
       obs.push_back(o);
       is_door.push_back(false);

@@ -131,6 +131,14 @@ PriorTable ParsePriors(const std::string& json_text, const std::string& source, 
         if (!(p.mark_sd > 0)) Bad(source, where, "\"mark_sd\" must be positive");
       }
     }
+    if (c.contains("min_size")) {
+      const json& m = c["min_size"];
+      if (!m.is_array() || m.size() != 2 || !m[0].is_number() || !m[1].is_number() || m[0].get<double>() < 0 ||
+          m[1].get<double>() < 0 || m[1].get<double>() > m[0].get<double>())
+        Bad(source, where, "\"min_size\" must be [length, width] with 0 <= width <= length");
+      p.min_length = m[0].get<double>();
+      p.min_width = m[1].get<double>();
+    }
     p.weight = c.contains("weight") ? Number(c, "weight", source, where) : 1.0;
     if (!(p.weight > 0)) Bad(source, where, "\"weight\" must be positive");
     if (c.contains("default") && !c["default"].is_boolean()) Bad(source, where, "\"default\" is not true/false");

@@ -1,0 +1,165 @@
+// The estimator on segment lists built by hand: exact recovery at any scale, robustness to
+// distractors, the class ratios choosing the right mode, and each documented refusal.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "../test_util.hpp"
+#include "metricsfm/scale.hpp"
+
+namespace metricsfm {
+namespace {
+
+using test::ErrorMessage;
+
+PlaneSegment Horizontal(int id, double height, std::size_t points = 400) {
+  PlaneSegment s;
+  s.id = id;
+  s.kind = SegmentClass::kHorizontal;
+  s.height = height;
+  s.centroid = {0, 0, height};
+  s.num_points = points;
+  s.height_spread = 0.003 * height;
+  return s;
+}
+
+// 4 chairs, 2 tables, 1 counter in metres, then expressed at `units_per_metre`.
+std::vector<PlaneSegment> Room(double units_per_metre) {
+  std::vector<PlaneSegment> segs;
+  int id = 0;
+  for (double h : {0.46, 0.46, 0.46, 0.46, 0.74, 0.74, 0.91}) segs.push_back(Horizontal(id++, h * units_per_metre));
+  PlaneSegment floor = Horizontal(id++, 0.0, 5000);
+  floor.is_floor = true;
+  segs.push_back(floor);
+  return segs;
+}
+
+TEST(Estimator, RecoversAnyScaleExactly) {
+  const PriorTable priors = BundledPriors();
+  for (double f : {0.05, 0.3, 1.0, 3.7, 20.0}) {
+    const ScaleEstimate e = EstimateScale(Room(f), {}, priors);
+    EXPECT_NEAR(e.scale * f, 1.0, 1e-4) << f;
+    EXPECT_GT(e.rel_sigma, 0.005);
+    EXPECT_LT(e.rel_sigma, 0.03);
+    EXPECT_LT(e.lo95, 1 / f);
+    EXPECT_GT(e.hi95, 1 / f);
+    ASSERT_FALSE(e.modes.empty());
+    EXPECT_GT(e.modes[0].posterior, 0.6);
+    EXPECT_EQ(e.modes[0].assigned, 7);
+    double wsum = 0;
+    for (const auto& ev : e.evidence) wsum += ev.weight;
+    EXPECT_NEAR(wsum, 1.0, 1e-9);
+    ASSERT_EQ(e.evidence.size(), 7u);  // the floor is not evidence
+    EXPECT_EQ(e.evidence[0].cls, "chair_seat");
+    EXPECT_EQ(e.evidence[4].cls, "table_top");
+    EXPECT_EQ(e.evidence[6].cls, "kitchen_counter");
+    EXPECT_NEAR(e.evidence[4].height_m, 0.74, 1e-3);
+  }
+}
+
+TEST(Estimator, DistractorsGoToTheBackground) {
+  const PriorTable priors = BundledPriors();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> shelf(0.15, 2.2);
+  std::vector<double> errors;
+  for (int trial = 0; trial < 20; ++trial) {
+    const double f = std::exp(std::uniform_real_distribution<double>(std::log(0.05), std::log(20.0))(rng));
+    auto segs = Room(f);
+    for (int i = 0; i < 6; ++i) segs.push_back(Horizontal(100 + i, shelf(rng) * f, 150));
+    const ScaleEstimate e = EstimateScale(segs, {}, priors);
+    errors.push_back(std::abs(e.scale * f - 1));
+  }
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 0.01);
+  EXPECT_LT(errors.back(), 0.05);
+}
+
+// Chairs alone at 0.74 x would read as tables; with the tables at their ratio (0.74/0.46)
+// above them, only the right scale explains both, and the other reading is an alternative.
+TEST(Estimator, ClassRatiosRejectTheWrongMode) {
+  const PriorTable priors = BundledPriors();
+  std::vector<PlaneSegment> segs;
+  for (int i = 0; i < 6; ++i) segs.push_back(Horizontal(i, 0.46 * 2.0));
+  segs.push_back(Horizontal(6, 0.74 * 2.0));
+  segs.push_back(Horizontal(7, 0.74 * 2.0));
+  const ScaleEstimate e = EstimateScale(segs, {}, priors);
+  EXPECT_NEAR(e.scale, 0.5, 0.005);
+  EXPECT_GT(e.modes[0].posterior, 0.9);
+  EXPECT_EQ(e.modes[0].explanation, "6 chair_seat, 2 table_top");
+}
+
+TEST(Estimator, RoomPriorsRankModes) {
+  // One chair and one counter-or-table pair is ambiguous alone; a 2.6 m ceiling picks the reading.
+  const PriorTable priors = BundledPriors();
+  std::vector<PlaneSegment> segs = {Horizontal(0, 0.74), Horizontal(1, 0.74), Horizontal(2, 0.74)};
+  const std::string msg = ErrorMessage([&] { EstimateScale(segs, {}, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("several scales"), std::string::npos) << msg;
+  ScaleContext ctx;
+  ctx.ceiling_height = 2.6;
+  ctx.camera_heights = {1.5, 1.4, 1.6, 1.5};
+  ScaleOptions opt;
+  opt.min_mode_posterior = 0.3;
+  const ScaleEstimate e = EstimateScale(segs, ctx, priors, opt);
+  EXPECT_NEAR(e.scale, 1.0, 0.05);
+  ASSERT_GE(e.modes.size(), 2u);  // the other readings are reported as alternatives
+  double sum = 0;
+  for (const auto& m : e.modes) sum += m.posterior;
+  EXPECT_LE(sum, 1.0 + 1e-9);
+  EXPECT_GT(e.modes[0].posterior, e.modes[1].posterior);
+  EXPECT_GT(std::abs(e.modes[1].scale - e.scale), 0.1 * e.scale);
+}
+
+TEST(Estimator, RefusalsNameWhatIsMissing) {
+  const PriorTable priors = BundledPriors();
+  ScaleContext no_floor;
+  no_floor.floor_found = false;
+  std::string msg = ErrorMessage([&] { EstimateScale(Room(1), no_floor, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("no floor"), std::string::npos) << msg;
+
+  PlaneSegment wall;
+  wall.kind = SegmentClass::kVertical;
+  wall.num_points = 1000;
+  msg = ErrorMessage([&] { EstimateScale({wall}, {}, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("no horizontal surfaces"), std::string::npos) << msg;
+
+  msg = ErrorMessage([&] { EstimateScale({Horizontal(0, 0.46)}, {}, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("only 1 segment"), std::string::npos) << msg;
+
+  // Heights in a ratio no two furniture classes have: 1 : 3.
+  msg = ErrorMessage([&] { EstimateScale({Horizontal(0, 1.0), Horizontal(1, 3.0), Horizontal(2, 9.0)}, {}, priors); },
+                     ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("scale undetermined"), std::string::npos) << msg;
+}
+
+TEST(Estimator, DiscreteMarksFitSchoolFurniture) {
+  // A classroom at EN 1729 size mark 5 (seat 43, table 71) with only the school classes: the
+  // estimate lands on a pair of marks (5 and 6, 46 / 76, share the ratio: either is right).
+  PriorTable priors = BundledPriors("EU", {"school_chair_seat", "school_table_top"});
+  for (auto& c : priors.classes) c.enabled = c.name.starts_with("school_");
+  std::vector<PlaneSegment> segs;
+  for (int i = 0; i < 8; ++i) segs.push_back(Horizontal(i, 0.43 * 3));
+  for (int i = 8; i < 12; ++i) segs.push_back(Horizontal(i, 0.71 * 3));
+  ScaleOptions opt;
+  opt.min_mode_posterior = 0.2;
+  const ScaleEstimate e = EstimateScale(segs, {}, priors, opt);
+  auto near_mark = [](double s3) { return std::min(std::abs(s3 - 1.0), std::abs(s3 - 0.46 / 0.43)) < 0.005; };
+  EXPECT_TRUE(near_mark(e.scale * 3)) << e.scale * 3;
+  EXPECT_NE(e.modes[0].explanation.find("8 school_chair_seat"), std::string::npos) << e.modes[0].explanation;
+  EXPECT_NE(e.modes[0].explanation.find("4 school_table_top"), std::string::npos) << e.modes[0].explanation;
+}
+
+TEST(Combine, CorrelationLimitsAClassWeight) {
+  ClassGroup chairs{0.46, 0.018, std::vector<double>(20, 0.46 * 1.02), {}, {}};
+  ClassGroup tables{0.74, 0.015, {0.74 * 0.98}, {}, {}};
+  const CombinedScale independent = CombineClassGroups({chairs, tables}, 0.0);
+  const CombinedScale correlated = CombineClassGroups({chairs, tables}, 1.0);
+  EXPECT_GT(independent.group_weight[0], 0.8);  // 20 chairs outvote one table
+  EXPECT_LT(correlated.group_weight[0], 0.5);   // one kind of chair counts once
+  EXPECT_LT(independent.rel_sigma, correlated.rel_sigma);
+  EXPECT_NEAR(independent.group_weight[0] + independent.group_weight[1], 1.0, 1e-12);
+  EXPECT_THROW(CombineClassGroups({}, 0.3), Error);
+}
+
+}  // namespace
+}  // namespace metricsfm
