@@ -45,7 +45,7 @@ struct AlignOptions {
   int threads = 0;  // 0: all cores
   // Added for issue #5 (all scale-free):
   int k_neighbors = 20;
-  double voxel_factor = 3.0;        // coarser than segmentation: the alignment needs the big planes only
+  double voxel_factor = 4.0;        // coarser than segmentation: the alignment needs the big planes only
   double smoothness_deg = 5.0;
   double curvature = 0.08;
   int min_region_voxels = 20;

@@ -38,11 +38,13 @@ struct Alignment;
 
 struct SegmentOptions {
   int k_neighbors = 20;             // normals and region growing neighbourhoods
-  double smoothness_deg = 4.0;      // region growing: max angle between neighbouring normals
-  double curvature = 0.05;          // region growing: max curvature of a seed
+  double smoothness_deg = 8.0;      // region growing: max angle between neighbouring normals (thin slabs tilt
+                                    // k-nearest-neighbour normals by a few degrees; layers are split afterwards)
+  double curvature = 0.1;           // region growing: max curvature of a seed
   int threads = 0;                  // 0: all cores
   // Added for issue #5 (all scale-free):
-  double voxel_factor = 2.0;        // voxel edge = voxel_factor * the cloud's median point spacing
+  double voxel_factor = 3.0;        // voxel edge = voxel_factor * the cloud's median point spacing (thin slabs such as
+                                    // table tops need voxels thicker than the slab for clean normals)
   int min_segment_voxels = 30;      // smaller regions stay unlabelled
   double horizontal_deg = 10.0;     // horizontal: normal within this of up; vertical: within this of level
   // Ceiling: highest horizontal segment above this height (e.g. the highest camera) whose area is at
@@ -56,7 +58,7 @@ struct Segmentation {
   std::vector<PlaneSegment> segments;  // id == index, largest (most points) first
   double point_spacing = 0.0;       // median nearest-neighbour distance of the input (model units)
   double voxel_size = 0.0;          // voxel edge used (model units)
-  std::optional<double> ceiling_height;  // area-weighted height of the ceiling segments
+  std::optional<double> ceiling_height;  // point-weighted height of the ceiling segments
   std::vector<Eigen::Vector3f> point_normals;  // per point: unit normal of its voxel (NaN where none),
                                                // oriented up for floors, into the room for walls
 };

@@ -57,12 +57,42 @@ Eigen::Vector3d RefineUp(const std::vector<PlaneInfo>& planes, Eigen::Vector3d u
   return v.dot(u) < 0 ? -v : v;
 }
 
+// Sign of up without cameras: furniture stands on the floor, so the horizontal surfaces and the
+// bulk of the points between floor and ceiling sit in the lower part of the room. Returns a
+// margin in [-1, 1]; positive means `u` points up.
+double UpSignEvidence(const planes::Analysis& a, const std::vector<PlaneInfo>& planes, const Eigen::Vector3d& u) {
+  std::vector<double> h(a.voxels.size());
+  for (std::size_t i = 0; i < h.size(); ++i) h[i] = u.dot(a.voxels[i].cast<double>());
+  std::vector<double> sorted = h;
+  std::sort(sorted.begin(), sorted.end());
+  const double lo = sorted[sorted.size() / 100], hi = sorted[sorted.size() - 1 - sorted.size() / 100];
+  const double mid = 0.5 * (lo + hi), band = 0.1 * (hi - lo);
+  const double c = std::cos(10 * kDeg);
+  double h_low = 0, h_high = 0;  // horizontal surfaces strictly between the extremes
+  for (const auto& p : planes) {
+    if (std::abs(p.normal.dot(u)) < c) continue;
+    const double z = u.dot(p.centroid);
+    if (z < lo + band || z > hi - band) continue;
+    (z < mid ? h_low : h_high) += p.weight;
+  }
+  double m_low = 0, m_high = 0;  // all voxels strictly between the extremes
+  for (double z : h) {
+    if (z < lo + band || z > hi - band) continue;
+    (z < mid ? m_low : m_high) += 1;
+  }
+  const double hs = h_low + h_high > 0 ? (h_low - h_high) / (h_low + h_high) : 0;
+  const double ms = m_low + m_high > 0 ? (m_low - m_high) / (m_low + m_high) : 0;
+  return std::abs(hs) > 0.2 ? hs : 0.5 * hs + 0.5 * ms;
+}
+
 // Without cameras: the axis of the dominant Manhattan frame that is most likely up. Each large
 // plane's normal is a candidate, scored by the area parallel or perpendicular to it; of the
 // best frame's (up to) three axes, up is the one with the most parallel area per extent of the
 // cloud along it (rooms are lower than they are wide, and floor, ceiling and furniture tops
-// add up to more area than a pair of walls).
-Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const planes::Analysis& a) {
+// add up to more area than a pair of walls), weighted by how lopsided the furniture is along
+// it (furniture stands on the floor; it lines both walls of a pair). `ambiguity` gets the
+// second-best score over the best.
+Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const planes::Analysis& a, double* ambiguity) {
   const double c = std::cos(10 * kDeg), s = std::sin(10 * kDeg);
   auto support = [&](const Eigen::Vector3d& u, double* parallel) {
     double par = 0, perp = 0;
@@ -100,44 +130,22 @@ Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const planes::
     std::sort(h.begin(), h.end());
     return std::max(1e-30, h[h.size() - 1 - h.size() / 100] - h[h.size() / 100]);
   };
-  double best_score = -1;
+  double best_score = -1, second = 0;
   Eigen::Vector3d up = axis0;
   for (const auto& ax : axes) {
     double par = 0;
     support(ax, &par);
     const double e = extent(ax);
-    const double score = par / (e * e);
-    if (score > best_score) best_score = score, up = ax;
+    const double score = par / (e * e) * (0.25 + std::abs(UpSignEvidence(a, planes, ax)));
+    if (score > best_score) {
+      second = std::max(second, best_score);
+      best_score = score, up = ax;
+    } else {
+      second = std::max(second, score);
+    }
   }
+  *ambiguity = best_score > 0 ? std::max(0.0, second) / best_score : 1;
   return up;
-}
-
-// Sign of up without cameras: furniture stands on the floor, so the horizontal surfaces and the
-// bulk of the points between floor and ceiling sit in the lower part of the room. Returns a
-// margin in [-1, 1]; positive means `u` points up.
-double UpSignEvidence(const planes::Analysis& a, const std::vector<PlaneInfo>& planes, const Eigen::Vector3d& u) {
-  std::vector<double> h(a.voxels.size());
-  for (std::size_t i = 0; i < h.size(); ++i) h[i] = u.dot(a.voxels[i].cast<double>());
-  std::vector<double> sorted = h;
-  std::sort(sorted.begin(), sorted.end());
-  const double lo = sorted[sorted.size() / 100], hi = sorted[sorted.size() - 1 - sorted.size() / 100];
-  const double mid = 0.5 * (lo + hi), band = 0.1 * (hi - lo);
-  const double c = std::cos(10 * kDeg);
-  double h_low = 0, h_high = 0;  // horizontal surfaces strictly between the extremes
-  for (const auto& p : planes) {
-    if (std::abs(p.normal.dot(u)) < c) continue;
-    const double z = u.dot(p.centroid);
-    if (z < lo + band || z > hi - band) continue;
-    (z < mid ? h_low : h_high) += p.weight;
-  }
-  double m_low = 0, m_high = 0;  // all voxels strictly between the extremes
-  for (double z : h) {
-    if (z < lo + band || z > hi - band) continue;
-    (z < mid ? m_low : m_high) += 1;
-  }
-  const double hs = h_low + h_high > 0 ? (h_low - h_high) / (h_low + h_high) : 0;
-  const double ms = m_low + m_high > 0 ? (m_low - m_high) / (m_low + m_high) : 0;
-  return std::abs(hs) > 0.2 ? hs : 0.5 * hs + 0.5 * ms;
 }
 
 }  // namespace
@@ -206,7 +214,8 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
   }
 
   std::optional<Eigen::Vector3d> cam_up = cameras ? CameraUp(*cameras) : std::nullopt;
-  Eigen::Vector3d u = cam_up ? *cam_up : ManhattanUp(planes, a);
+  double ambiguity = 0;
+  Eigen::Vector3d u = cam_up ? *cam_up : ManhattanUp(planes, a, &ambiguity);
   double wh = 0;
   for (double window : {20.0, 10.0, opt.horizontal_deg}) u = RefineUp(planes, u, window, &wh);
   if (wh <= 0)
@@ -233,8 +242,7 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
   u.normalize();
   al.up_input = u;
 
-  // Yaw: the dominant wall direction (angles modulo 90 degrees, averaged as 4 theta), measured
-  // from the input x axis so that the choice among the four is the one nearest to it.
+  // Yaw: the dominant wall direction (angles modulo 90 degrees, averaged as 4 theta).
   Eigen::Vector3d ref = std::abs(u.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   Eigen::Vector3d e1 = (ref - ref.dot(u) * u).normalized();
   Eigen::Vector3d e2 = u.cross(e1);
@@ -251,6 +259,23 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
     if (cs != 0 || sn != 0) {
       const double th = std::atan2(sn, cs) / 4;
       ex = std::cos(th) * e1 + std::sin(th) * e2;
+      // Of the four wall directions, x goes along the longer extent of the cloud, pointing to
+      // its heavier tail (mean beyond the median), so that the aligned frame, and the voxel
+      // grid of the segmentation, do not depend on how the input was turned.
+      auto stats = [&](const Eigen::Vector3d& d, double* ext, double* skew) {
+        std::vector<double> h(a.voxels.size());
+        double mean = 0;
+        for (std::size_t i = 0; i < h.size(); ++i) mean += (h[i] = d.dot(a.voxels[i].cast<double>()));
+        mean /= static_cast<double>(h.size());
+        std::sort(h.begin(), h.end());
+        *ext = h[h.size() - 1 - h.size() / 50] - h[h.size() / 50];
+        *skew = mean - h[h.size() / 2];
+      };
+      double ext_x, skew_x, ext_y, skew_y;
+      stats(ex, &ext_x, &skew_x);
+      stats(u.cross(ex), &ext_y, &skew_y);
+      if (ext_y > ext_x) ex = u.cross(ex), skew_x = skew_y;
+      if (skew_x < 0) ex = -ex;
     }
   }
   const Eigen::Vector3d ey = u.cross(ex);
@@ -329,7 +354,7 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
   if (cam_up)
     conf *= std::exp(-std::pow(al.camera_plane_angle_deg / 5.0, 2));
   else
-    conf *= 0.5 + 0.5 * std::min(1.0, 2 * sign_margin);
+    conf *= (0.5 + 0.5 * std::min(1.0, 2 * sign_margin)) * std::min(1.0, 2 * (1 - ambiguity));
   conf *= std::min(1.0, 0.5 + manhattan / V);
   al.confidence = std::clamp(conf, 0.0, 1.0);
   return al;

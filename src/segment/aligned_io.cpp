@@ -1,6 +1,7 @@
 // WS/aligned/: alignment.json, segments.json, segments.ply, cloud.ply (docs/formats.md,
 // docs/align_segment.md). Every file is written under a temporary name and renamed, the JSON
 // files last, so a reader never sees a segments.json without its clouds.
+#include <Eigen/LU>
 #include <nlohmann/json.hpp>
 
 #include "metricsfm/align.hpp"

@@ -65,21 +65,93 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
   const std::size_t n = aligned.size();
   seg.labels.assign(n, -1);
 
-  // Per-point labels through the voxels; moments of each segment's full-resolution points.
-  const std::size_t R = a.regions.size();
-  std::vector<Moments> mom(R);
+  // Per-point labels through the voxels, then each region cut into layers along its normal:
+  // region growing joins parallel surfaces a voxel apart (a table top and its underside share
+  // normals). The points' offsets from the region's plane are binned at a quarter of the point
+  // spacing; bins holding under 10 % of the fullest bin's count (the edge points that bridge two
+  // layers, a row of wall points under the ceiling, the far tails of a noisy surface) are left
+  // unlabelled, and every run of fuller bins is a layer of its own.
+  std::vector<std::vector<int>> members(a.regions.size());
   for (std::size_t i = 0; i < n; ++i) {
     const int v = a.point_voxel[i];
     if (v < 0) continue;
     const int r = a.voxel_region[static_cast<std::size_t>(v)];
-    if (r < 0) continue;
-    seg.labels[i] = r;
-    const Eigen::Vector3d p = aligned.positions[i].cast<double>();
-    auto& m = mom[static_cast<std::size_t>(r)];
-    m.sum += p;
-    m.outer += p * p.transpose();
-    ++m.n;
+    if (r >= 0) members[static_cast<std::size_t>(r)].push_back(static_cast<int>(i));
   }
+  const std::size_t min_points = static_cast<std::size_t>(std::max(3, options.min_segment_voxels));
+  std::vector<std::vector<int>> layers;
+  {
+    std::vector<std::pair<double, int>> off;
+    std::vector<std::size_t> hist;
+    const double bin = 0.25 * a.spacing;
+    for (std::size_t r = 0; r < members.size(); ++r) {
+      const Eigen::Vector3d nr = a.regions[r].normal, c = a.regions[r].centroid;
+      off.clear();
+      for (int i : members[r])
+        off.emplace_back(nr.dot(aligned.positions[static_cast<std::size_t>(i)].cast<double>() - c), i);
+      if (off.empty()) continue;
+      std::sort(off.begin(), off.end());
+      const double lo = off.front().first;
+      const std::size_t bins =
+          std::min<std::size_t>(1 + static_cast<std::size_t>((off.back().first - lo) / bin), 1u << 20);
+      hist.assign(bins, 0);
+      auto bin_of = [&](double o) { return std::min(bins - 1, static_cast<std::size_t>((o - lo) / bin)); };
+      for (const auto& [o, i] : off) ++hist[bin_of(o)];
+      const std::size_t full = *std::max_element(hist.begin(), hist.end());
+      const std::size_t min_bin = std::max<std::size_t>(2, full / 10);
+      std::vector<int> current;
+      std::vector<std::vector<int>> region_layers;
+      std::size_t last_bin = 0;
+      auto flush = [&] {
+        if (current.size() >= min_points) region_layers.push_back(current);
+        current.clear();
+      };
+      for (const auto& [o, i] : off) {
+        const std::size_t b = bin_of(o);
+        if (hist[b] < min_bin) continue;
+        if (!current.empty() && b > last_bin + 1) flush();
+        current.push_back(i);
+        last_bin = b;
+      }
+      flush();
+      // Stray points of a noisy surface form thin layers of their own: keep the layers with at
+      // least a tenth of the region's biggest one.
+      std::size_t biggest = 0;
+      for (const auto& l : region_layers) biggest = std::max(biggest, l.size());
+      for (auto& l : region_layers)
+        if (10 * l.size() >= biggest) layers.push_back(std::move(l));
+    }
+  }
+  // A layer must be a surface: thinner than one point spacing across is a line of points (the
+  // row of wall points at a ceiling's edge), not a plane.
+  {
+    std::vector<std::vector<int>> kept;
+    for (auto& l : layers) {
+      Moments m;
+      for (int i : l) {
+        const Eigen::Vector3d p = aligned.positions[static_cast<std::size_t>(i)].cast<double>();
+        m.sum += p;
+        m.outer += p * p.transpose();
+      }
+      const Eigen::Vector3d mean = m.sum / static_cast<double>(l.size());
+      const Eigen::Matrix3d cov = m.outer / static_cast<double>(l.size()) - mean * mean.transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov, Eigen::EigenvaluesOnly);
+      if (std::sqrt(std::max(0.0, es.eigenvalues()(1))) >= a.spacing) kept.push_back(std::move(l));
+    }
+    layers.swap(kept);
+  }
+  std::stable_sort(layers.begin(), layers.end(),
+                   [](const std::vector<int>& l, const std::vector<int>& r) { return l.size() > r.size(); });
+  const std::size_t R = layers.size();
+  std::vector<Moments> mom(R);
+  for (std::size_t r = 0; r < R; ++r)
+    for (int i : layers[r]) {
+      seg.labels[static_cast<std::size_t>(i)] = static_cast<int>(r);
+      const Eigen::Vector3d p = aligned.positions[static_cast<std::size_t>(i)].cast<double>();
+      mom[r].sum += p;
+      mom[r].outer += p * p.transpose();
+      ++mom[r].n;
+    }
 
   const std::vector<int> finite = planes::FiniteIndices(aligned.positions);
   const Eigen::Vector3d interior = InteriorPoint(aligned, finite);
@@ -140,12 +212,18 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
   // Floor: horizontal segments at height ~0. Ceiling: the highest large horizontal segment above
   // min_ceiling_height, and those level with it.
   const double tol_base = 3.0 * a.voxel;
-  double max_area = 0;
+  double max_area = 0, max_points = 0;
   for (const auto& s : seg.segments)
-    if (s.kind == SegmentClass::kHorizontal) max_area = std::max(max_area, s.area);
+    if (s.kind == SegmentClass::kHorizontal) {
+      max_area = std::max(max_area, s.area);
+      max_points = std::max(max_points, static_cast<double>(s.num_points));
+    }
   int top = -1;
   for (const auto& s : seg.segments) {
-    if (s.kind != SegmentClass::kHorizontal || s.area < options.ceiling_min_area_ratio * max_area) continue;
+    // Large by hull area and by points (a few scattered points can span a large hull).
+    if (s.kind != SegmentClass::kHorizontal || s.area < options.ceiling_min_area_ratio * max_area ||
+        static_cast<double>(s.num_points) < options.ceiling_min_area_ratio * max_points)
+      continue;
     if (s.height <= std::max(options.min_ceiling_height, tol_base)) continue;
     if (top < 0 || s.height > seg.segments[static_cast<std::size_t>(top)].height) top = s.id;
   }
@@ -156,8 +234,8 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
     s.is_floor = std::abs(s.height) <= tol;
     if (top >= 0 && std::abs(s.height - seg.segments[static_cast<std::size_t>(top)].height) <= tol && !s.is_floor) {
       s.is_ceiling = true;
-      ceil_w += s.area;
-      ceil_h += s.area * s.height;
+      ceil_w += static_cast<double>(s.num_points);
+      ceil_h += static_cast<double>(s.num_points) * s.height;
     }
   }
   if (ceil_w > 0) seg.ceiling_height = ceil_h / ceil_w;
@@ -188,8 +266,10 @@ PointCloud SegmentsCloud(const PointCloud& aligned, const Segmentation& segmenta
   out.normals = aligned.normals;
   const std::size_t n = aligned.size();
   out.colors.resize(n);
-  ScalarField& seg_field = out.AddField("segment", PlyType::kInt32);
-  ScalarField& cls_field = out.AddField("class", PlyType::kInt8);
+  out.AddField("segment", PlyType::kInt32);
+  out.AddField("class", PlyType::kInt8);  // (may move the first field: look both up afterwards)
+  ScalarField& seg_field = *out.FindField("segment");
+  ScalarField& cls_field = *out.FindField("class");
   seg_field.values.resize(n);
   cls_field.values.resize(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -70,6 +70,10 @@ TEST_F(AlignTest, GravityAndFloorOverTwelveRotatedScaledRooms) {
     const Alignment b = EstimateAlignment(room.cloud, nullptr, AlignOptions{}, "room");
     EXPECT_EQ(b.up_source, "planes");
     grav_planes.push_back(AngleDeg(b.up_input, room.true_up));
+    // Without cameras a nearly cubic room can be taken on its side; it must say so.
+    if (grav_planes.back() > 5) {
+      EXPECT_LT(b.confidence, 0.3) << "seed " << seed;
+    }
     floor_planes.push_back(test::FloorError(room, b));
     std::printf("seed %2d scale %8.3g  gravity %.3f deg (planes only %.3f)  floor %.3f %% (%.3f %%)  conf %.2f %.2f\n",
                 static_cast<int>(seed), sim.scale, grav_cam.back(), grav_planes.back(), 100 * floor_cam.back(),
