@@ -1,0 +1,108 @@
+// The metric model (issue #6): Ceres refinement of one similarity transform from the aligned
+// frame to metres, and the stage's entry ScaleAndApply, which estimates the furniture scale
+// (metricsfm/scale.hpp), refines it and writes WS/metric/.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "metricsfm/align.hpp"
+#include "metricsfm/scale.hpp"
+
+namespace metricsfm {
+
+struct Reconstruction;
+struct PointCloud;
+
+// p' = scale * rotation * p + translation.
+struct Similarity {
+  double scale = 1;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+
+  Eigen::Vector3d Apply(const Eigen::Vector3d& p) const { return scale * (rotation * p) + translation; }
+  Eigen::Matrix4d Matrix() const;
+  Similarity After(const Similarity& first) const;  // this o first
+};
+
+// ---------------------------------------------------------------- refinement
+
+struct RefineSegment {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // aligned frame, model units
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double prior_mean = 0;  // metres; 0: normal residual only (no height prior)
+  double rel_sd = 0;      // sd of log height for this segment's residual
+};
+
+struct RefineInputs {
+  std::vector<Eigen::Vector3d> floor_points;   // aligned frame (a few thousand at most)
+  std::vector<RefineSegment> segments;
+  std::vector<Eigen::Vector3d> camera_centres; // aligned frame; used when camera_height_mean > 0
+  double camera_height_mean = 0;               // metres, 0 = no camera-height prior
+  double camera_height_rel_sd = 0.2;
+  double initial_scale = 1;                    // from the estimator
+  double floor_sigma_m = 0.01;                 // floor points' noise (metres)
+  double normal_sigma_rad = 0.02;
+};
+
+struct RefineResult {
+  Similarity transform;       // aligned frame -> metres; rotation a pure tilt (yaw kept), translation along z
+  double rel_sigma = 0;       // sigma of log scale from ceres::Covariance (0 when it failed)
+  int iterations = 0;
+  bool converged = false;
+  double floor_rms_m = 0;     // floor points' |z| RMS after refinement
+};
+
+// Residuals (one templated cost functor each): floor points at z = 0, horizontal segment normals
+// parallel to z, segment heights against their priors (Huber loss), optionally camera heights.
+// Parameters: log scale, tilt (rotation about x and y) and z offset: the horizontal position and
+// heading are the alignment's, which nothing here observes.
+RefineResult RefineSimilarity(const RefineInputs& inputs);
+
+// ---------------------------------------------------------------- the stage
+
+struct ScaleInputs {
+  const AlignedScene* scene = nullptr;         // required: alignment, aligned cloud, segmentation
+  const Reconstruction* model = nullptr;       // optional: the COLMAP model, input frame
+  const PointCloud* dense = nullptr;           // optional: cloud for metric/fused.ply, input frame
+                                               // (default: the aligned cloud)
+};
+
+struct MetricOptions {
+  PriorTable priors = BundledPriors();
+  ScaleOptions scale;
+  bool refine = true;                          // Ceres refinement (off: the estimator's scale only)
+  double camera_height_mean = 0;               // metres; > 0 adds a camera-height prior (hand-held: 1.45)
+  int max_floor_points = 3000;
+};
+
+struct MetricResult {
+  std::string status;                          // "ok"
+  ScaleEstimate estimate;
+  RefineResult refinement;
+  Similarity input_to_metric;                  // what transform.json's "matrix" holds
+  double scale_sigma = 0;                      // absolute, metres per model unit
+  double lo95 = 0, hi95 = 0;
+};
+
+// The whole scale stage: estimates the furniture scale of `inputs.scene`, refines it and writes
+// into metric_dir (created): cameras.bin, images.bin, points3D.bin (when a model is given),
+// fused.ply, segments.ply and transform.json (docs/scale.md). When the scale is undetermined it
+// writes metric_dir/transform.json with "status": "undetermined" and the "reason", the aligned
+// unscaled model into metric_dir/unscaled/ (same files, aligned frame), removes metric files of an
+// earlier run, and throws kScaleUndetermined with the reason. Progress goes to stderr.
+MetricResult ScaleAndApply(const ScaleInputs& inputs, const MetricOptions& options,
+                           const std::filesystem::path& metric_dir);
+
+// WS/aligned/ as WriteAlignedOutputs left it: alignment.json, segments.json, cloud.ply and the
+// labels from segments.ply. Throws kBadInput naming the missing or bad file.
+AlignedScene ReadAlignedScene(const std::filesystem::path& aligned_dir);
+
+// Applies `t` to a model (points, camera poses: x_cam scales with the world) or a cloud
+// (positions; normals rotated).
+Reconstruction TransformModel(const Reconstruction& model, const Similarity& t);
+PointCloud TransformCloud(const PointCloud& cloud, const Similarity& t);
+
+}  // namespace metricsfm
