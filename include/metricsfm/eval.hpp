@@ -79,7 +79,10 @@ struct EvalResult {
   std::string scale_error_source;  // "poses" or "cloud"
   double pose_scale_error_pct = std::numeric_limits<double>::quiet_NaN();
   double cloud_scale_error_pct = std::numeric_limits<double>::quiet_NaN();
-  Eigen::Matrix4d similarity_model_to_reference = Eigen::Matrix4d::Identity();  // with the scale
+  // The similarity behind scale_error_pct (poses' when they decide, else the clouds').
+  Eigen::Matrix4d similarity_model_to_reference = Eigen::Matrix4d::Identity();
+  // The 7-DoF point-to-plane ICP from the rigid result (clouds only): the best motion estimate.
+  Eigen::Matrix4d cloud_similarity_model_to_reference = Eigen::Matrix4d::Identity();
   std::size_t matched_poses = 0;
   double pose_rms_m = std::numeric_limits<double>::quiet_NaN();  // camera centres after the similarity
   double gravity_error_deg = std::numeric_limits<double>::quiet_NaN();

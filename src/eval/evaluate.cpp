@@ -335,10 +335,19 @@ EvalResult Evaluate(const EvalOptions& o) {
       res.model_to_reference = Eigen::Matrix4d::Identity();
       res.alignment = "identity";
     } else if (init == InitialAlignment::kFeatures) {
-      res.model_to_reference = AlignByFeatures(m.cloud, reference, std::max(0.03, diag / 150), o.threads);
+      res.model_to_reference = AlignByFeatures(m.cloud, reference, std::max(0.05, diag / 100), o.threads);
       res.alignment = "features";
     }
     model_ds = Downsample(m.cloud, voxel);
+    // ICP needs no more than a few ten thousand model points spread evenly.
+    if (model_ds.size() > 30000) {
+      const std::size_t stride = (model_ds.size() + 29999) / 30000;
+      std::vector<Eigen::Vector3f> kept;
+      for (std::size_t i = 0; i < model_ds.size(); i += stride) kept.push_back(model_ds.positions[i]);
+      model_ds.positions = std::move(kept);
+      model_ds.normals.clear();
+      model_ds.colors.clear();
+    }
     ref_ds = Downsample(reference, voxel);
     ref_ds.normals.clear();
     EstimateNormals(ref_ds, 3 * voxel, o.threads);
@@ -361,10 +370,12 @@ EvalResult Evaluate(const EvalOptions& o) {
     // to the scored model.
     IcpOptions sim = icp;
     sim.estimate_scale = true;
-    sim.iterations_per_radius = 30;
+    sim.radii_m = {10 * voxel, 5 * voxel, 2.5 * voxel};
+    sim.iterations_per_radius = 20;
     const IcpResult scaled = RefineIcp(model_ds.positions, ref_ds, rigid.transform, sim);
     res.cloud_scale_error_pct = (1.0 / scaled.scale - 1.0) * 100.0;
     cloud_similarity = scaled.transform;
+    res.cloud_similarity_model_to_reference = scaled.transform;
     if (!have_pose_fit) {
       res.scale_error_pct = res.cloud_scale_error_pct;
       res.scale_error_source = "cloud";
@@ -376,9 +387,12 @@ EvalResult Evaluate(const EvalOptions& o) {
   }
   progress.Advance();
 
+  // Gravity through the scale-corrected registration when there are clouds (a rigid fit of a
+  // mis-scaled room tilts a little to share out the error), else the rigid pose fit.
   const Eigen::Vector3d up = o.reference_up.normalized();
   const Eigen::Matrix3d R = res.model_to_reference.block<3, 3>(0, 0);
-  res.gravity_error_deg = std::acos(std::clamp(up.dot(R * Eigen::Vector3d::UnitZ()), -1.0, 1.0)) * 180.0 / M_PI;
+  const Eigen::Matrix3d Rg = have_ref ? Eigen::Matrix3d(cloud_similarity.block<3, 3>(0, 0) / cloud_similarity.block<3, 3>(0, 0).col(0).norm()) : R;
+  res.gravity_error_deg = std::acos(std::clamp(up.dot(Rg * Eigen::Vector3d::UnitZ()), -1.0, 1.0)) * 180.0 / M_PI;
 
   ordered_json hist = ordered_json::object(), curves = ordered_json::object();
   std::vector<float> d_mr;
@@ -464,6 +478,7 @@ EvalResult Evaluate(const EvalOptions& o) {
   j["icp_rms_m"] = JsonNumber(res.icp_rms_m);
   j["model_to_reference"] = MatrixJson(res.model_to_reference);
   j["similarity_model_to_reference"] = MatrixJson(res.similarity_model_to_reference);
+  if (res.has_cloud) j["cloud_similarity_model_to_reference"] = MatrixJson(res.cloud_similarity_model_to_reference);
   if (res.has_cloud) {
     j["distances"] = {{"model_to_reference", StatsJson(res.dist_model_to_reference)},
                       {"reference_to_model", StatsJson(res.dist_reference_to_model)}};

@@ -176,6 +176,7 @@ PointCloud ReadLas(const fs::path& path) {
   const Eigen::Vector3d scale(Get<double>(header, 131), Get<double>(header, 139), Get<double>(header, 147));
   const Eigen::Vector3d offset(Get<double>(header, 155), Get<double>(header, 163), Get<double>(header, 171));
   if (count == 0) ThrowBadInput(path.string(), "byte 107", "no points (the header counts 0)");
+  in.clear();  // a file shorter than 375 bytes set eof above
   in.seekg(0, std::ios::end);
   const auto file_size = static_cast<std::uint64_t>(in.tellg());
   if (data_offset < header_size || data_offset > file_size || (file_size - data_offset) / record_length < count)

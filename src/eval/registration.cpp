@@ -143,17 +143,28 @@ Eigen::Matrix4d AlignByFeatures(const PointCloud& model_in, const PointCloud& re
   fpfh.setInputCloud(r);
   fpfh.setInputNormals(r);
   fpfh.compute(*fr);
+  // RANSAC scores every hypothesis on all source points: a few thousand spread over the model
+  // decide as well as all of them, at a fraction of the time.
+  const std::size_t stride = std::max<std::size_t>(1, m->size() / 3000);
+  pcl::PointCloud<pcl::PointNormal>::Ptr ms(new pcl::PointCloud<pcl::PointNormal>);
+  pcl::PointCloud<pcl::FPFHSignature33>::Ptr fms(new pcl::PointCloud<pcl::FPFHSignature33>);
+  for (std::size_t i = 0; i < m->size(); i += stride) {
+    const auto& f = (*fm)[i];
+    if (!std::isfinite(f.histogram[0])) continue;
+    ms->push_back((*m)[i]);
+    fms->push_back(f);
+  }
   pcl::SampleConsensusPrerejective<pcl::PointNormal, pcl::PointNormal, pcl::FPFHSignature33> ransac;
-  ransac.setInputSource(m);
-  ransac.setSourceFeatures(fm);
+  ransac.setInputSource(ms);
+  ransac.setSourceFeatures(fms);
   ransac.setInputTarget(r);
   ransac.setTargetFeatures(fr);
-  ransac.setMaximumIterations(60000);
+  ransac.setMaximumIterations(30000);
   ransac.setNumberOfSamples(3);
   ransac.setCorrespondenceRandomness(5);
-  ransac.setSimilarityThreshold(0.85f);
-  ransac.setMaxCorrespondenceDistance(2.5 * voxel);
-  ransac.setInlierFraction(0.2f);
+  ransac.setSimilarityThreshold(0.9f);
+  ransac.setMaxCorrespondenceDistance(2.0 * voxel);
+  ransac.setInlierFraction(0.25f);
   pcl::PointCloud<pcl::PointNormal> aligned;
   ransac.align(aligned);
   if (!ransac.hasConverged())

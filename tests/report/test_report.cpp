@@ -1,2 +1,177 @@
+// HTML reports: the run page from a workspace's JSON files (with and without a scale), the
+// evaluation page from a real Evaluate run, and both opened in headless Chromium.
 #include <gtest/gtest.h>
-TEST(Eval, Placeholder) {}
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "metricsfm/eval.hpp"
+#include "metricsfm/io/atomic_file.hpp"
+#include "metricsfm/progress.hpp"
+#include "metricsfm/report.hpp"
+#include "../test_util.hpp"
+
+namespace fs = std::filesystem;
+using namespace metricsfm;
+using metricsfm::test::TempDir;
+
+namespace {
+
+void WriteText(const fs::path& p, const std::string& s) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << s;
+}
+
+bool Contains(const std::string& page, const std::string& what) { return page.find(what) != std::string::npos; }
+
+void MakeWorkspace(const fs::path& ws, bool with_transform, const std::string& status = "ok") {
+  WriteText(ws / "report.json", R"({"stages": {"ingest": {"seconds": 1.5, "images": 30, "skipped": 2},
+    "mapping": {"seconds": 42.25, "registered": 29, "points": 8123}}, "warnings": ["2 images skipped: corrupt JPEG"]})");
+  WriteText(ws / "aligned" / "segments.json", R"({"segments": [
+    {"id": 0, "class": "horizontal", "height": 0.0, "num_points": 9000, "is_floor": true, "is_ceiling": false},
+    {"id": 3, "class": "horizontal", "height": 37.4, "num_points": 400, "is_floor": false, "is_ceiling": false},
+    {"id": 5, "class": "horizontal", "height": 60.2, "num_points": 700, "is_floor": false, "is_ceiling": false},
+    {"id": 7, "class": "vertical", "height": 100, "num_points": 700, "is_floor": false, "is_ceiling": false}]})");
+  if (with_transform)
+    WriteText(ws / "metric" / "transform.json", std::string(R"({"scale": 0.012345, "scale_sigma": 0.00012, "scale_interval95": [0.01211, 0.01258],
+      "status": ")") + status + R"(", "region": "eu", "alternatives": [{"scale": 0.0197, "posterior": 0.07}],
+      "evidence": [{"segment": 3, "class": "chair_seat", "height_model": 37.4, "height_m": 0.4617, "prior_mean_m": 0.46, "prior_sigma_m": 0.015, "weight": 0.4},
+                   {"segment": 5, "class": "table_top", "height_model": 60.2, "height_m": 0.7432, "prior_mean_m": 0.74, "prior_sigma_m": 0.015, "weight": 0.6}]})");
+}
+
+// A closed box room, 5 x 4 x 2.6 m, sampled every 5 cm.
+PointCloud BoxRoom() {
+  PointCloud c;
+  const Eigen::Vector3f size(5, 4, 2.6f);
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      for (float u = 0; u <= size[a]; u += 0.05f)
+        for (float v = 0; v <= size[b]; v += 0.05f) {
+          Eigen::Vector3f p;
+          p[axis] = side ? size[axis] : 0.0f;
+          p[a] = u;
+          p[b] = v;
+          c.positions.push_back(p);
+        }
+    }
+  // A table top at 0.74 m, so that the height histogram has a furniture peak.
+  for (float u = 1; u <= 2.2f; u += 0.03f)
+    for (float v = 1; v <= 1.8f; v += 0.03f) c.positions.emplace_back(u, v, 0.74f);
+  return c;
+}
+
+std::string Chromium() {
+  for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser"})
+    if (fs::exists(p)) return p;
+  return "";
+}
+
+// Screenshot and DOM of a page through headless Chromium; false when it fails to run.
+bool RenderInChromium(const fs::path& page, const fs::path& png, std::string& dom) {
+  const std::string chrome = Chromium();
+  const fs::path profile = png.parent_path() / "chromium-profile";
+  const std::string common = "timeout 90 " + chrome + " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run " +
+                             "--user-data-dir=" + profile.string() + " --window-size=1000,1600 ";
+  const fs::path dom_file = png.parent_path() / (png.stem().string() + ".dom.html");
+  const std::string url = "file://" + fs::absolute(page).string();
+  if (std::system((common + "--screenshot=" + png.string() + " '" + url + "' >/dev/null 2>&1").c_str()) != 0) return false;
+  if (std::system((common + "--dump-dom '" + url + "' > " + dom_file.string() + " 2>/dev/null").c_str()) != 0) return false;
+  dom = ReadFileToString(dom_file);
+  return fs::exists(png);
+}
+
+void ExpectNotBlank(const fs::path& png) {
+  const cv::Mat img = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(img.empty()) << png;
+  cv::Scalar mean, sd;
+  cv::meanStdDev(img, mean, sd);
+  const double dark = static_cast<double>(cv::countNonZero(img < 200)) / static_cast<double>(img.total());
+  EXPECT_GT(sd[0], 10.0) << png << ": the screenshot is nearly uniform";
+  EXPECT_GT(dark, 0.01) << png << ": almost no drawn pixels";
+  EXPECT_LT(dark, 0.9) << png;
+}
+
+fs::path EvalRun(const fs::path& dir) {
+  Progress::SetEnabled(false);
+  const PointCloud room = BoxRoom();
+  PointCloud model = room;
+  for (auto& p : model.positions) p *= 1.05f;  // the model is 5 % too large
+  WritePly(room, dir / "scan.ply");
+  WritePly(model, dir / "model.ply");
+  EvalOptions o;
+  o.cloud = dir / "model.ply";
+  o.reference = dir / "scan.ply";
+  o.initial = InitialAlignment::kIdentity;
+  o.out = dir / "eval";
+  o.threads = 2;
+  const EvalResult r = Evaluate(o);
+  EXPECT_NEAR(r.scale_error_pct, 5.0, 0.1);
+  return o.out;
+}
+
+}  // namespace
+
+TEST(RunReport, StagesScaleHistogramWarnings) {
+  TempDir tmp;
+  MakeWorkspace(tmp.path(), true);
+  const fs::path page_path = WriteRunReport(tmp.path());
+  EXPECT_EQ(page_path, tmp.path() / "report.html");
+  const std::string page = ReadFileToString(page_path);
+  for (const char* s : {"0.012345", "0.01211 - 0.01258", "ingest", "mapping", "42.2", "registered 29", "2 images skipped: corrupt JPEG",
+                        "chair_seat", "table_top", "46.2", "74.3", "<svg", "0.0197"})
+    EXPECT_TRUE(Contains(page, s)) << s;
+  EXPECT_FALSE(Contains(page, "<script"));
+  EXPECT_FALSE(Contains(page, "http://") && !Contains(page, "http://www.w3.org/2000/svg"));
+}
+
+TEST(RunReport, SaysWhenScaleIsMissingOrUndetermined) {
+  TempDir tmp;
+  MakeWorkspace(tmp / "a", false);
+  EXPECT_TRUE(Contains(RenderRunReport(tmp / "a"), "Scale not determined: WS/metric/transform.json is absent"));
+  MakeWorkspace(tmp / "b", true, "undetermined");
+  const std::string page = RenderRunReport(tmp / "b");
+  EXPECT_TRUE(Contains(page, "Scale undetermined (status: undetermined)"));
+  EXPECT_FALSE(Contains(page, "id='scale-table'"));
+  // An empty workspace still gives a page that says what is absent.
+  fs::create_directories(tmp / "c");
+  const std::string empty = RenderRunReport(tmp / "c");
+  EXPECT_TRUE(Contains(empty, "No stages recorded"));
+  EXPECT_TRUE(Contains(empty, "segments.json is absent"));
+  EXPECT_EQ(metricsfm::test::ErrorMessage([&] { RenderRunReport(tmp / "none"); }).find("no such workspace") != std::string::npos, true);
+}
+
+TEST(EvalReport, KeyFiguresFromEvalJson) {
+  TempDir tmp;
+  const fs::path out = EvalRun(tmp.path());
+  const std::string page = ReadFileToString(out / "report.html");
+  for (const char* s : {"<b id='scale-error'>+5.00 %</b>", "from cloud", "id='distances'", "id='scores'", "Cumulative accuracy",
+                        "Distance histograms", "Heights of horizontal surfaces", "Per-stage timings", "<polyline"})
+    EXPECT_TRUE(Contains(page, s)) << s;
+  EXPECT_FALSE(Contains(page, "<script"));
+  WriteText(tmp / "bad.json", "{\"format\": \"something else\"}");
+  EXPECT_NE(metricsfm::test::ErrorMessage([&] { WriteEvalReport(tmp / "bad.json", tmp / "bad.html"); }).find("not a metricsfm eval.json"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(tmp / "bad.html"));
+}
+
+TEST(ReportsInChromium, ScreenshotsNotBlankAndFiguresInDom) {
+  if (Chromium().empty()) GTEST_SKIP() << "chromium is not installed (Debian package 'chromium', tools/setup.sh): browser test skipped";
+  TempDir tmp;
+  MakeWorkspace(tmp / "ws", true);
+  const fs::path run_page = WriteRunReport(tmp / "ws");
+  const fs::path eval_dir = EvalRun(tmp.path());
+  std::string dom;
+  ASSERT_TRUE(RenderInChromium(run_page, tmp / "run.png", dom)) << "chromium failed to render " << run_page;
+  ExpectNotBlank(tmp / "run.png");
+  EXPECT_TRUE(Contains(dom, "0.012345"));
+  EXPECT_TRUE(Contains(dom, "2 images skipped: corrupt JPEG"));
+  EXPECT_TRUE(Contains(dom, "<svg"));
+  ASSERT_TRUE(RenderInChromium(eval_dir / "report.html", tmp / "eval.png", dom)) << "chromium failed to render the eval report";
+  ExpectNotBlank(tmp / "eval.png");
+  EXPECT_TRUE(Contains(dom, "+5.00 %"));
+  EXPECT_TRUE(Contains(dom, "id=\"scores\""));
+}
