@@ -233,12 +233,32 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
     }
   }
 
+  // The underside of a slab (a table top seen from below, as laser scans and low cameras see it)
+  // is a horizontal segment just below a top of the same footprint: not a furniture height.
+  std::vector<bool> underside(segments.size(), false);
+  for (std::size_t b = 0; b < segments.size(); ++b) {
+    const PlaneSegment& lo = segments[b];
+    if (lo.kind != SegmentClass::kHorizontal || lo.is_floor || lo.is_ceiling || lo.extent[0] <= 0) continue;
+    for (const auto& hi : segments) {
+      if (&hi == &lo || hi.kind != SegmentClass::kHorizontal || hi.is_ceiling || hi.is_floor) continue;
+      const double gap = hi.height - lo.height;
+      if (gap <= 0 || gap > 0.15 * hi.height) continue;
+      const double reach = 0.25 * std::min(hi.extent[0], lo.extent[0]);
+      if ((hi.centroid - lo.centroid).head<2>().norm() > reach) continue;
+      if (std::abs(hi.extent[0] - lo.extent[0]) > 0.3 * hi.extent[0] || std::abs(hi.extent[1] - lo.extent[1]) > 0.3 * hi.extent[1])
+        continue;
+      underside[b] = true;
+      break;
+    }
+  }
+
   // Candidate observations: horizontal surfaces above the floor, and floor-standing doors.
   std::vector<Observation> obs;
   std::vector<bool> is_door;
   std::size_t horizontal = 0;
-  for (const auto& s : segments) {
-    if (s.is_floor || s.is_ceiling || s.num_points < opt.min_points) continue;
+  for (std::size_t si = 0; si < segments.size(); ++si) {
+    const PlaneSegment& s = segments[si];
+    if (s.is_floor || s.is_ceiling || s.num_points < opt.min_points || underside[si]) continue;
     Observation o;
     o.segment = s.id;
     o.weight = std::min(1.0, static_cast<double>(s.num_points) / opt.min_weight_points);
