@@ -14,9 +14,11 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "metricsfm/io/point_cloud.hpp"
+#include "metricsfm/similarity.hpp"
 
 namespace metricsfm {
 
@@ -95,6 +97,7 @@ struct EvalResult {
   std::vector<HeightComparison> heights;
   std::vector<std::string> warnings;
   double icp_rms_m = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<std::string, double>> step_seconds;  // load_model, initial_alignment, ... (wall time)
   double seconds = 0;
 };
 
@@ -135,17 +138,9 @@ struct PoseMatch {
 std::vector<PoseMatch> MatchPoses(const std::vector<std::pair<std::string, Eigen::Vector3d>>& model_centres,
                                   const std::vector<ReferencePose>& reference, double max_timestamp_gap_s);
 
-struct Similarity {
-  double scale = 1;
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Eigen::Matrix4d Matrix() const;
-};
-// Least squares (Umeyama) from -> to; with_scale = false gives the best rigid motion.
-Similarity FitTransform(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to,
-                        bool with_scale);
+// Camera-centre fits use FitSimilarity (metricsfm/similarity.hpp).
 
-// Distance from every query to its nearest point of `target`, by a k-d tree (PCL/FLANN), on
+// Distance from every query to its nearest point of `target`, by a k-d tree (our own, exact), on
 // `threads` threads (0: all cores).
 std::vector<float> NearestDistances(const std::vector<Eigen::Vector3f>& queries,
                                     const std::vector<Eigen::Vector3f>& target, int threads = 0);

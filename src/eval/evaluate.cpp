@@ -261,8 +261,15 @@ EvalResult Evaluate(const EvalOptions& o) {
     throw Error(ErrorKind::kUsage, "initial alignment 'transform' needs the transform");
   Progress progress("evaluate", 6);
   EvalResult res;
+  auto lap = start;
+  auto time_step = [&](const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    res.step_seconds.emplace_back(name, std::chrono::duration<double>(now - lap).count());
+    lap = now;
+  };
 
   ModelInput m = LoadModel(o);
+  time_step("load_model");
   const fs::path model_name = !m.cloud_path.empty() ? m.cloud_path : m.model_dir;
   if (m.cloud.empty() && m.centres.empty()) ThrowBadInput(model_name.string(), "", "the model has no points and no cameras");
   progress.Advance();
@@ -278,6 +285,7 @@ EvalResult Evaluate(const EvalOptions& o) {
       res.warnings.push_back(Fmt("reference coordinates multiplied by %g to metres", res.reference_unit_scale));
     }
   }
+  time_step("load_reference");
   if (have_ref && m.cloud.empty()) ThrowBadInput(model_name.string(), "", "the model has no points to compare with the reference scan");
   progress.Advance();
 
@@ -301,13 +309,13 @@ EvalResult Evaluate(const EvalOptions& o) {
         a.push_back(mt.model);
         b.push_back(mt.reference);
       }
-      const Similarity sim = FitTransform(a, b, true);
-      pose_rigid = FitTransform(a, b, false);
+      const Similarity sim = FitSimilarity(a, b, true);
+      pose_rigid = FitSimilarity(a, b, false);
       have_pose_fit = true;
       res.pose_scale_error_pct = (1.0 / sim.scale - 1.0) * 100.0;
       res.similarity_model_to_reference = sim.Matrix();
       double sum = 0;
-      for (std::size_t i = 0; i < a.size(); ++i) sum += (sim.scale * sim.R * a[i] + sim.t - b[i]).squaredNorm();
+      for (std::size_t i = 0; i < a.size(); ++i) sum += (sim.Apply(a[i]) - b[i]).squaredNorm();
       res.pose_rms_m = std::sqrt(sum / static_cast<double>(a.size()));
       res.scale_error_pct = res.pose_scale_error_pct;
       res.scale_error_source = "poses";
@@ -338,6 +346,7 @@ EvalResult Evaluate(const EvalOptions& o) {
       res.model_to_reference = AlignByFeatures(m.cloud, reference, std::max(0.05, diag / 100), o.threads);
       res.alignment = "features";
     }
+    time_step("initial_alignment");
     model_ds = Downsample(m.cloud, voxel);
     // ICP needs no more than a few ten thousand model points spread evenly.
     if (model_ds.size() > 30000) {
@@ -355,6 +364,7 @@ EvalResult Evaluate(const EvalOptions& o) {
     icp.radii_m = {20 * voxel, 10 * voxel, 5 * voxel, 2.5 * voxel};
     icp.threads = o.threads;
     const IcpResult rigid = RefineIcp(model_ds.positions, ref_ds, res.model_to_reference, icp);
+    time_step("rigid_icp");
     res.model_to_reference = rigid.transform;
     res.icp_rms_m = rigid.rms;
     // Overlap: the share of model points near the reference once registered.
@@ -375,6 +385,7 @@ EvalResult Evaluate(const EvalOptions& o) {
     const IcpResult scaled = RefineIcp(model_ds.positions, ref_ds, rigid.transform, sim);
     res.cloud_scale_error_pct = (1.0 / scaled.scale - 1.0) * 100.0;
     cloud_similarity = scaled.transform;
+    time_step("scale_icp");
     res.cloud_similarity_model_to_reference = scaled.transform;
     if (!have_pose_fit) {
       res.scale_error_pct = res.cloud_scale_error_pct;
@@ -409,6 +420,7 @@ EvalResult Evaluate(const EvalOptions& o) {
     const auto model_in_ref = Transformed(m.cloud.positions, res.model_to_reference);
     d_mr = NearestDistances(model_in_ref, reference.positions, o.threads);
     const auto d_rm = NearestDistances(reference.positions, model_in_ref, o.threads);
+    time_step("distances");
     for (double t : o.thresholds_m) {
       ThresholdScore s;
       s.threshold_m = t;
@@ -503,6 +515,9 @@ EvalResult Evaluate(const EvalOptions& o) {
   }
   if (report_json.is_object() && report_json.contains("stages")) j["stages"] = report_json["stages"];
   j["warnings"] = res.warnings;
+  ordered_json steps = ordered_json::object();
+  for (const auto& [k, v] : res.step_seconds) steps[k] = v;
+  j["step_seconds"] = steps;
   j["seconds"] = res.seconds;
   WriteFileAtomically(out / "eval.json", [&](std::ofstream& f) { f << j.dump(1) << "\n"; }, false);
   if (o.write_report) WriteEvalReport(out / "eval.json", out / "report.html");

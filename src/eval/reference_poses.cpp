@@ -187,28 +187,4 @@ std::vector<PoseMatch> MatchPoses(const std::vector<std::pair<std::string, Eigen
   return matches;
 }
 
-Eigen::Matrix4d Similarity::Matrix() const {
-  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
-  M.block<3, 3>(0, 0) = scale * R;
-  M.block<3, 1>(0, 3) = t;
-  return M;
-}
-
-Similarity FitTransform(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to,
-                        bool with_scale) {
-  if (from.size() != to.size() || from.size() < 3)
-    throw Error(ErrorKind::kBadInput, "fitting a transform needs at least 3 matched points, got " + std::to_string(std::min(from.size(), to.size())));
-  Eigen::Matrix3Xd A(3, static_cast<Eigen::Index>(from.size())), B = A;
-  for (std::size_t i = 0; i < from.size(); ++i) {
-    A.col(static_cast<Eigen::Index>(i)) = from[i];
-    B.col(static_cast<Eigen::Index>(i)) = to[i];
-  }
-  const Eigen::Matrix4d T = Eigen::umeyama(A, B, with_scale);
-  Similarity s;
-  s.scale = T.block<3, 3>(0, 0).col(0).norm();
-  s.R = T.block<3, 3>(0, 0) / s.scale;
-  s.t = T.block<3, 1>(0, 3);
-  return s;
-}
-
 }  // namespace metricsfm

@@ -145,7 +145,7 @@ Eigen::Matrix4d AlignByFeatures(const PointCloud& model_in, const PointCloud& re
   fpfh.compute(*fr);
   // RANSAC scores every hypothesis on all source points: a few thousand spread over the model
   // decide as well as all of them, at a fraction of the time.
-  const std::size_t stride = std::max<std::size_t>(1, m->size() / 3000);
+  const std::size_t stride = std::max<std::size_t>(1, m->size() / 1000);
   pcl::PointCloud<pcl::PointNormal>::Ptr ms(new pcl::PointCloud<pcl::PointNormal>);
   pcl::PointCloud<pcl::FPFHSignature33>::Ptr fms(new pcl::PointCloud<pcl::FPFHSignature33>);
   for (std::size_t i = 0; i < m->size(); i += stride) {
@@ -159,7 +159,7 @@ Eigen::Matrix4d AlignByFeatures(const PointCloud& model_in, const PointCloud& re
   ransac.setSourceFeatures(fms);
   ransac.setInputTarget(r);
   ransac.setTargetFeatures(fr);
-  ransac.setMaximumIterations(30000);
+  ransac.setMaximumIterations(20000);
   ransac.setNumberOfSamples(3);
   ransac.setCorrespondenceRandomness(5);
   ransac.setSimilarityThreshold(0.9f);

@@ -1,6 +1,7 @@
 // Nearest-neighbour distances both ways between two clouds of N points (default 1 M each),
 // as Evaluate computes them. Usage: bench_eval_distances [N] [threads]; prints seconds.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -27,12 +28,14 @@ int main(int argc, char** argv) {
     return pts;
   };
   const auto a = sample(n, 1), b = sample(n, 2);
+  const std::clock_t c0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
   const auto dab = metricsfm::NearestDistances(a, b, threads);
   const auto dba = metricsfm::NearestDistances(b, a, threads);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const auto st = metricsfm::Summarize(dab);
-  std::printf("points %zu vs %zu, threads %d: both directions %.2f s (median distance %.4f m, %zu + %zu queries)\n", n, n, threads, s,
-              st.median, dab.size(), dba.size());
+  std::printf("points %zu vs %zu, threads %d: both directions (2 tree builds + %zu queries) %.2f s wall, %.2f s CPU (median distance %.4f m)\n",
+              n, n, threads, dab.size() + dba.size(), s, cpu, st.median);
   return 0;
 }

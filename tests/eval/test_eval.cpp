@@ -377,6 +377,7 @@ TEST_F(EvalRealScan, PclRoomMovedAndScaledAutomaticAlignment) {
   ExpectRecoveredMotion(r, m);
   // The scored (rigid) distances keep the 2 % error: walls metres away are centimetres off.
   EXPECT_GT(r.dist_model_to_reference.p95, 0.01);
+  for (const auto& [k, v] : r.step_seconds) std::printf("[figures] step %s %.2f s\n", k.c_str(), v);
   std::printf("[figures] pcl_room automatic: scale error %.3f %%, gravity %.3f deg, median %.4f m, p95 %.4f m, %.1f s\n",
               r.scale_error_pct, r.gravity_error_deg, r.dist_model_to_reference.median, r.dist_model_to_reference.p95, r.seconds);
 }
