@@ -43,7 +43,7 @@ struct SegmentOptions {
   double curvature = 0.1;           // region growing: max curvature of a seed
   int threads = 0;                  // 0: all cores
   // Added for issue #5 (all scale-free):
-  double voxel_factor = 3.0;        // voxel edge = voxel_factor * the cloud's median point spacing (thin slabs such as
+  double voxel_factor = 2.5;        // voxel edge = voxel_factor * the cloud's median point spacing (thin slabs such as
                                     // table tops need voxels thicker than the slab for clean normals)
   int min_segment_voxels = 30;      // smaller regions stay unlabelled
   double horizontal_deg = 10.0;     // horizontal: normal within this of up; vertical: within this of level

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <numeric>
 #include <thread>
+#include <unordered_map>
 
 #include "metricsfm/error.hpp"
 
@@ -70,40 +71,71 @@ std::vector<int> FiniteIndices(const std::vector<Eigen::Vector3f>& points) {
 }
 
 double PointSpacing(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& finite, int threads) {
-  // The tree holds at most kTreePoints; a thinner subset of a surface has its neighbours
-  // sqrt(N / m) times farther away, which undoes the thinning.
-  constexpr std::size_t kTreePoints = 250000, kQueries = 4000;
+  // Exact nearest neighbours of a sample of query points, found among the points of the 27 grid
+  // cells around each query: one pass over the cloud fills only the cells next to a query, so
+  // the cost is linear and nothing like a tree over all points is built. The cell starts at
+  // 1/256 of the cloud's robust diagonal and grows until most queries find a neighbour within
+  // one cell (then no closer point can lie outside the 27 cells).
+  constexpr std::size_t kQueries = 4000;
   const std::size_t n = finite.size();
   if (n < 2) return 0;
-  const std::size_t m = std::min(n, kTreePoints);
-  std::vector<Eigen::Vector3f> subset(m);
-  for (std::size_t i = 0; i < m; ++i) subset[i] = points[static_cast<std::size_t>(finite[i * n / m])];
-  auto cloud = ToPcl(subset);
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(cloud);
-  const std::size_t q = std::min(m, kQueries);
-  std::vector<float> nn(q, 0.0f);
-  const int k = std::min<int>(8, static_cast<int>(m));
-#pragma omp parallel for num_threads(threads)
-  for (int i = 0; i < static_cast<int>(q); ++i) {
-    pcl::Indices nb;
-    std::vector<float> d2;
-    tree.nearestKSearch((*cloud)[static_cast<std::size_t>(i) * m / q], k, nb, d2);
-    // The first neighbour at a non-zero distance (duplicated points are common in fused clouds).
-    float d = 0;
-    for (float v : d2)
-      if (v > 0) {
-        d = std::sqrt(v);
-        break;
-      }
-    nn[static_cast<std::size_t>(i)] = d;
+  const std::size_t q = std::min(n, kQueries);
+  std::vector<Eigen::Vector3f> query(q);
+  for (std::size_t i = 0; i < q; ++i) query[i] = points[static_cast<std::size_t>(finite[i * n / q])];
+  Eigen::Vector3f lo, hi;
+  for (int d = 0; d < 3; ++d) {
+    std::vector<float> v(q);
+    for (std::size_t i = 0; i < q; ++i) v[i] = query[i](d);
+    std::sort(v.begin(), v.end());
+    lo(d) = v[q / 100];
+    hi(d) = v[q - 1 - q / 100];
   }
-  std::vector<float> pos;
-  for (float v : nn)
-    if (v > 0) pos.push_back(v);
-  if (pos.empty()) return 0;
-  std::nth_element(pos.begin(), pos.begin() + static_cast<long>(pos.size() / 2), pos.end());
-  return pos[pos.size() / 2] * std::sqrt(static_cast<double>(m) / static_cast<double>(n));
+  double cell = (hi - lo).norm() / 256.0;
+  if (!(cell > 0)) cell = 1e-30 + (hi - lo).cwiseAbs().maxCoeff();
+  auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (static_cast<std::uint64_t>(x) * 73856093u) ^ (static_cast<std::uint64_t>(y) * 19349663u) ^
+           (static_cast<std::uint64_t>(z) * 83492791u);
+  };
+  for (int attempt = 0; attempt < 8 && cell > 0 && std::isfinite(cell); ++attempt, cell *= 4) {
+    const double inv = 1.0 / cell;
+    auto ci = [&](const Eigen::Vector3f& p, int d) { return static_cast<std::int64_t>(std::floor(p(d) * inv)); };
+    std::unordered_map<std::uint64_t, std::vector<Eigen::Vector3f>> buckets;
+    for (const auto& p : query) {
+      const std::int64_t x = ci(p, 0), y = ci(p, 1), z = ci(p, 2);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) buckets.emplace(key(x + dx, y + dy, z + dz), std::vector<Eigen::Vector3f>());
+    }
+    for (int i : finite) {
+      const auto& p = points[static_cast<std::size_t>(i)];
+      auto it = buckets.find(key(ci(p, 0), ci(p, 1), ci(p, 2)));
+      if (it != buckets.end()) it->second.push_back(p);
+    }
+    std::vector<double> nn(q, std::numeric_limits<double>::infinity());
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+    for (int j = 0; j < static_cast<int>(q); ++j) {
+      const auto& p = query[static_cast<std::size_t>(j)];
+      const std::int64_t x = ci(p, 0), y = ci(p, 1), z = ci(p, 2);
+      float best = std::numeric_limits<float>::infinity();
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const auto it = buckets.find(key(x + dx, y + dy, z + dz));
+            if (it == buckets.end()) continue;
+            for (const auto& o : it->second) {
+              const float d2 = (o - p).squaredNorm();
+              if (d2 > 0 && d2 < best) best = d2;  // duplicated points are common in fused clouds
+            }
+          }
+      if (std::sqrt(best) <= cell) nn[static_cast<std::size_t>(j)] = std::sqrt(best);
+    }
+    std::size_t valid = 0;
+    for (double v : nn) valid += std::isfinite(v);
+    if (valid * 10 < q * 7) continue;  // too many queries without a neighbour within one cell
+    std::nth_element(nn.begin(), nn.begin() + static_cast<long>(q / 2), nn.end());
+    return nn[q / 2];
+  }
+  return 0;
 }
 
 void FitPlane(const std::vector<Eigen::Vector3d>& pts, Region& region) {

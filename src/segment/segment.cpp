@@ -29,8 +29,11 @@ Eigen::Vector3d InteriorPoint(const PointCloud& cloud, const std::vector<int>& f
     z.push_back(cloud.positions[static_cast<std::size_t>(i)].z());
   }
   c /= static_cast<double>(finite.size());
-  std::sort(z.begin(), z.end());
-  c.z() = 0.5 * (z[z.size() / 100] + z[z.size() - 1 - z.size() / 100]);
+  const auto lo = z.begin() + static_cast<long>(z.size() / 100), hi = z.end() - 1 - static_cast<long>(z.size() / 100);
+  std::nth_element(z.begin(), lo, z.end());
+  const float zlo = *lo;
+  std::nth_element(z.begin(), hi, z.end());
+  c.z() = 0.5 * (zlo + *hi);
   return c;
 }
 

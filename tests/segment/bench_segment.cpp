@@ -35,7 +35,8 @@ double Median(std::vector<double> v) {
 }
 
 // The same three steps with PCL's stock classes and the same voxel size and k.
-double PclReference(const PointCloud& cloud, double voxel, int k, int threads, std::size_t* regions) {
+double PclReference(const PointCloud& cloud, double voxel, const SegmentOptions& so, int threads, std::size_t* regions) {
+  const int k = so.k_neighbors;
   const auto t0 = Clock::now();
   pcl::PointCloud<pcl::PointXYZ>::Ptr in(new pcl::PointCloud<pcl::PointXYZ>), vox(new pcl::PointCloud<pcl::PointXYZ>);
   in->resize(cloud.size());
@@ -57,13 +58,13 @@ double PclReference(const PointCloud& cloud, double voxel, int k, int threads, s
   for (auto& n : *normals)
     if (!std::isfinite(n.normal_x) || !std::isfinite(n.curvature)) n.normal_x = n.normal_y = n.normal_z = 0, n.curvature = 1;
   pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
-  rg.setMinClusterSize(30);
+  rg.setMinClusterSize(static_cast<pcl::uindex_t>(so.min_segment_voxels));
   rg.setSearchMethod(tree);
   rg.setNumberOfNeighbours(static_cast<unsigned>(k));
   rg.setInputCloud(vox);
   rg.setInputNormals(normals);
-  rg.setSmoothnessThreshold(static_cast<float>(4.0 * M_PI / 180));
-  rg.setCurvatureThreshold(0.05f);
+  rg.setSmoothnessThreshold(static_cast<float>(so.smoothness_deg * M_PI / 180));
+  rg.setCurvatureThreshold(static_cast<float>(so.curvature));
   std::vector<pcl::PointIndices> clusters;
   rg.extract(clusters);
   *regions = clusters.size();
@@ -100,8 +101,14 @@ int main(int argc, char** argv) {
     cloud.normals.clear();
     cloud.fields.clear();
   }
-  planes::AnalysisOptions ao;
+  planes::AnalysisOptions ao;  // as SegmentPlanes runs it
+  const SegmentOptions defaults;
   ao.threads = threads;
+  ao.k_neighbors = defaults.k_neighbors;
+  ao.voxel_factor = defaults.voxel_factor;
+  ao.smoothness_deg = defaults.smoothness_deg;
+  ao.curvature = defaults.curvature;
+  ao.min_region_voxels = defaults.min_segment_voxels;
   std::vector<double> front, seg, full, ref;
   std::size_t regions = 0, ref_regions = 0, voxels = 0;
   double voxel = 0;
@@ -122,7 +129,7 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     AlignAndSegment(cloud, nullptr, alo, so, "bench");
     full.push_back(Seconds(t0));
-    if (reference) ref.push_back(PclReference(cloud, voxel, ao.k_neighbors, threads, &ref_regions));
+    if (reference) ref.push_back(PclReference(cloud, voxel, defaults, threads, &ref_regions));
   }
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
