@@ -75,12 +75,12 @@ struct MvsOptions {
   int window_step = 2;          // sample every window_step pixels inside the window
   int iterations = 3;           // PatchMatch red-black iterations
   double min_triangulation_angle_deg = 3;  // source views need this median angle to the sparse points
-  double max_cost = 0.6;        // 1 - NCC above which a pixel gets no depth
-  double min_texture = 0.004;   // standard deviation of the window (grey 0..1) below which no depth
+  double max_cost = 0.8;        // 1 - NCC above which a pixel gets no depth
+  double min_texture = 0.002;   // standard deviation of the window (grey 0..1) below which no depth
   // Geometric filtering: a depth is kept when at least min_consistent source maps agree within
   // max_reprojection_px (working pixels) after the round trip and max_relative_depth.
   int min_consistent = 2;
-  double max_reprojection_px = 1.0;
+  double max_reprojection_px = 2.0;
   double max_relative_depth = 0.01;
   int threads = 0;              // 0 = all cores
   unsigned seed = 1;            // random initialisation (deterministic per image)
@@ -106,7 +106,7 @@ struct FusionOptions {          // passed to `colmap stereo_fusion` as --StereoF
   int min_num_pixels = 3;
   double max_reproj_error = 2;
   double max_depth_error = 0.01;
-  double max_normal_error = 25;  // degrees; our normals are noisier than COLMAP's
+  double max_normal_error = 45;  // degrees; our normals are noisier than COLMAP's
 };
 
 struct DenseOptions {
@@ -126,6 +126,7 @@ struct DenseSummary {
   std::string backend;            // "cpu" or "colmap"
   std::size_t images = 0, fused_points = 0;
   double seconds = 0, undistort_seconds = 0, stereo_seconds = 0, fusion_seconds = 0;
+  MvsSummary mvs;                 // cpu backend: pixels with a depth before and after filtering
   bool skipped = false;           // resumed: outputs existed for the same inputs and options
 };
 

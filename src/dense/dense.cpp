@@ -126,7 +126,7 @@ DenseSummary ReconstructDense(const DenseOptions& opt, Workspace& ws) {
     } else {
       MvsOptions mvs = opt.mvs;
       if (mvs.threads <= 0) mvs.threads = threads;
-      ComputeDepthMaps(layout.root, mvs);
+      summary.mvs = ComputeDepthMaps(layout.root, mvs);
     }
     summary.stereo_seconds = Since(t0);
 

@@ -20,9 +20,18 @@ namespace {
 Eigen::Matrix3f Intrinsics(const Camera& cam, const fs::path& source) {
   const auto& p = cam.params;
   Eigen::Matrix3f K = Eigen::Matrix3f::Identity();
-  if (cam.model == CameraModelId::kPinhole) {
+  // image_undistorter writes PINHOLE, but keeps a camera whose distortion is exactly zero as it is.
+  auto zero_from = [&](std::size_t i) {
+    for (; i < p.size(); ++i)
+      if (p[i] != 0) return false;
+    return true;
+  };
+  const CameraModelId m = cam.model;
+  if (m == CameraModelId::kPinhole || (m == CameraModelId::kOpenCV && zero_from(4)) ||
+      (m == CameraModelId::kFullOpenCV && zero_from(4))) {
     K << float(p[0]), 0, float(p[2]), 0, float(p[1]), float(p[3]), 0, 0, 1;
-  } else if (cam.model == CameraModelId::kSimplePinhole) {
+  } else if (m == CameraModelId::kSimplePinhole || ((m == CameraModelId::kSimpleRadial || m == CameraModelId::kRadial) &&
+                                                     zero_from(3))) {
     K << float(p[0]), 0, float(p[1]), 0, float(p[0]), float(p[2]), 0, 0, 1;
   } else {
     ThrowBadInput(source.string(), "camera " + std::to_string(cam.camera_id),

@@ -1,10 +1,12 @@
 // bench_dense: the dense stage on a reconstructed synthetic room, timed and scored.
 //   bench_dense WS DATASET PRESET SEED [key=value ...]
-// WS holds the sparse model of DATASET (made by `metricsfm synth --preset PRESET --seed SEED`
-// and `metricsfm reconstruct`). Keys: max_image_size, iterations, num_sources, best_sources,
+// DATASET is generated (as `metricsfm synth --preset PRESET --seed SEED` would) when it has no
+// truth.json, and WS gets its sparse model (ReconstructSparse) when it has none. Keys: max_image_size, iterations, num_sources, best_sources,
 // window_radius, window_step, max_cost, min_texture, min_consistent, threads, images, width,
 // height (the synth overrides the dataset was made with), skip_dense=1 (score WS/dense/fused.ply).
 // Prints one line of figures; run it under /usr/bin/time -v for the peak memory.
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -15,6 +17,8 @@
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/progress.hpp"
+#include "metricsfm/sfm/reconstruct.hpp"
+#include "metricsfm/synth.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;
@@ -47,6 +51,10 @@ int main(int argc, char** argv) {
     m.min_texture = get("min_texture", m.min_texture);
     m.min_consistent = int(get("min_consistent", m.min_consistent));
     m.max_relative_depth = get("max_relative_depth", m.max_relative_depth);
+    m.max_reprojection_px = get("max_reprojection_px", m.max_reprojection_px);
+    m.min_triangulation_angle_deg = get("min_angle", m.min_triangulation_angle_deg);
+    opt.fusion.max_depth_error = get("max_depth_error", opt.fusion.max_depth_error);
+    opt.fusion.max_reproj_error = get("max_reproj_error", opt.fusion.max_reproj_error);
     opt.fusion.min_num_pixels = int(get("min_num_pixels", opt.fusion.min_num_pixels));
     opt.fusion.max_normal_error = get("max_normal_error", opt.fusion.max_normal_error);
     opt.threads = int(get("threads", 0));
@@ -58,16 +66,39 @@ int main(int argc, char** argv) {
     cfg.width = int(get("width", cfg.width));
     cfg.height = int(get("height", cfg.height));
 
+    if (!fs::exists(dataset / "truth.json")) WriteSynthDataset(cfg, dataset);
+    if (!HasModel(ws.sparse_model())) {
+      ReconstructOptions ro;
+      ro.images = dataset / "images";
+      const auto t0 = std::chrono::steady_clock::now();
+      const ReconstructSummary rs = ReconstructSparse(ro, ws);
+      std::printf("sparse: %zu of %zu registered in %.1f s\n", rs.registered, rs.images,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    // Only the dense stage from here: CPU time is counted from this point.
+    rusage before{}, kids_before{};
+    getrusage(RUSAGE_SELF, &before);
+    getrusage(RUSAGE_CHILDREN, &kids_before);
+
     DenseSummary s;
     if (get("skip_dense", 0) == 0) {
       Progress::SetEnabled(false);
       s = ReconstructDense(opt, ws);
     }
+    // CPU seconds (ours and COLMAP's children): on a shared machine wall time overstates cost.
+    rusage self{}, kids{};
+    getrusage(RUSAGE_SELF, &self);
+    getrusage(RUSAGE_CHILDREN, &kids);
+    auto secs = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+    std::printf("cpu_dense_s=%.1f cpu_colmap_s=%.1f photometric_px=%zu geometric_px=%zu work=%dx%d\n",
+                secs(self.ru_utime) + secs(self.ru_stime) - secs(before.ru_utime) - secs(before.ru_stime), secs(kids.ru_utime) + secs(kids.ru_stime) - secs(kids_before.ru_utime) - secs(kids_before.ru_stime),
+                s.mvs.valid_photometric, s.mvs.valid_geometric, s.mvs.width, s.mvs.height);
     const PointCloud fused = ReadPly(DenseLayout{ws.dense()}.fused());
     const Reconstruction model = ReadModel(ws.sparse_model());
     const test::DenseScore score =
         test::ScoreDense(fused, model, dataset / "truth.json", ReadPly(dataset / "scan.ply"), GenerateScene(cfg));
     const double n = double(std::max<std::size_t>(1, s.images));
+
     std::printf("images=%zu dense_s=%.1f undistort_s=%.1f stereo_s=%.1f fusion_s=%.1f per_image_s=%.2f "
                 "stereo_per_image_s=%.2f %s\n",
                 s.images, s.seconds, s.undistort_seconds, s.stereo_seconds, s.fusion_seconds, s.seconds / n,

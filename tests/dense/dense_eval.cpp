@@ -51,7 +51,9 @@ std::string DenseScore::Text() const {
   s.precision(4);
   s << "fused=" << fused << " within_2cm=" << 100 * within_2cm << "% within_5cm=" << 100 * within_5cm
     << "% completeness_5cm=" << 100 * completeness_5cm << "% (of " << scan_visible
-    << " visible scan points) median_error=" << 100 * median_error_m << "cm fit_rms=" << 100 * fit_rms_m << "cm";
+     << " visible scan points; floor " << 100 * completeness_floor << "% walls " << 100 * completeness_walls
+    << "% ceiling " << 100 * completeness_ceiling << "% furniture " << 100 * completeness_furniture
+    << "%) median_error=" << 100 * median_error_m << "cm fit_rms=" << 100 * fit_rms_m << "cm";
   return s.str();
 }
 
@@ -67,7 +69,7 @@ std::map<std::string, Eigen::Vector3d> TruthCenters(const fs::path& truth_json) 
 }
 
 DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, const fs::path& truth_json,
-                      const PointCloud& scan, const SynthScene& scene) {
+                      const PointCloud& scan, const SynthScene& scene, int min_views) {
   DenseScore score;
   std::map<std::string, Eigen::Vector3d> centers;
   for (const auto& [id, im] : model.images) centers[im.name] = im.ProjectionCenter();
@@ -117,9 +119,11 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
   const Camera& cam = scene.camera;
   const Grid fused_grid(pts, kCell);
   std::size_t visible = 0, covered = 0;
+  std::size_t kind_visible[4] = {0, 0, 0, 0}, kind_covered[4] = {0, 0, 0, 0};
+  const ScalarField* object = scan.FindField("object");
   for (std::size_t k = 0; k < scan.size(); ++k) {
     const Eigen::Vector3d p = scan.positions[k].cast<double>();
-    bool seen = false;
+    int views = 0;
     for (const auto& pose : scene.poses) {
       const Eigen::Vector3d dir = p - pose.center;
       if (scan.has_normals() && scan.normals[k].cast<double>().dot(dir) > 0) continue;  // back face
@@ -128,18 +132,26 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
       if (!px || px->x() < 0 || px->y() < 0 || px->x() >= double(cam.width) || px->y() >= double(cam.height)) continue;
       synth::Hit hit;
       if (!tracer.Trace(pose.center, dir, hit)) continue;
-      if (std::abs(hit.t - 1.0) * dir.norm() < 0.02) {
-        seen = true;
-        break;
-      }
+      if (std::abs(hit.t - 1.0) * dir.norm() < 0.02 && ++views >= min_views) break;
     }
-    if (!seen) continue;
+    if (views < min_views) continue;
     ++visible;
+    int kind = 3;  // furniture
+    if (!object || object->values[k] < 0) {
+      const float nz = scan.has_normals() ? scan.normals[k].z() : 0.0f;
+      kind = nz > 0.9f ? 0 : nz < -0.9f ? 2 : 1;
+    }
+    ++kind_visible[kind];
     bool near = false;
     const Eigen::Vector3f q = scan.positions[k];
     fused_grid.Near(q, [&](std::uint32_t, const Eigen::Vector3f& f) { near = near || (f - q).squaredNorm() <= 0.0025f; });
     covered += near;
+    kind_covered[kind] += near;
   }
+  double* kinds[4] = {&score.completeness_floor, &score.completeness_walls, &score.completeness_ceiling,
+                      &score.completeness_furniture};
+  for (int i = 0; i < 4; ++i)
+    if (kind_visible[i]) *kinds[i] = double(kind_covered[i]) / double(kind_visible[i]);
   score.scan_visible = visible;
   score.completeness_5cm = visible ? double(covered) / double(visible) : 0;
   return score;

@@ -18,6 +18,8 @@ struct DenseScore {
   double within_2cm = 0, within_5cm = 0;  // fractions of fused points
   double completeness_5cm = 0;            // fraction of visible scan points with a fused point within 5 cm
   double median_error_m = 0;
+  // Completeness by kind of surface: floor, walls, ceiling, furniture (-1 where none visible).
+  double completeness_floor = -1, completeness_walls = -1, completeness_ceiling = -1, completeness_furniture = -1;
   double fit_rms_m = 0, fit_scale = 0;    // camera-centre similarity
   std::string Text() const;
 };
@@ -25,9 +27,10 @@ struct DenseScore {
 // Camera centres of truth.json by image name.
 std::map<std::string, Eigen::Vector3d> TruthCenters(const std::filesystem::path& truth_json);
 
-// `scene` gives visibility (a scan point counts when some truth camera sees it unoccluded);
+// `scene` gives visibility: a scan point counts when at least `min_views` truth cameras see it
+// unoccluded (two: what no multi-view method can reconstruct is left out);
 // `scan` is the dataset's scan.ply (metres, with normals).
 DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, const std::filesystem::path& truth_json,
-                      const PointCloud& scan, const SynthScene& scene);
+                      const PointCloud& scan, const SynthScene& scene, int min_views = 2);
 
 }  // namespace metricsfm::test

@@ -31,7 +31,9 @@ DenseMap Ramp(int w, int h, int c) {
   return m;
 }
 
-// The truth of a generated scene as a COLMAP model (no points).
+// The truth of a generated scene as a COLMAP model, with exact points on a grid of pixels of
+// every image, tracked through the images that see them (stereo_fusion picks the images it
+// checks a pixel against from the points the model's images share).
 Reconstruction TruthModel(const SynthScene& scene) {
   Reconstruction model;
   Camera cam = scene.camera;
@@ -42,11 +44,40 @@ Reconstruction TruthModel(const SynthScene& scene) {
     Image im;
     im.image_id = std::uint32_t(i + 1);
     im.camera_id = 1;
-    im.name = p.name;
+    im.name = p.name + ".jpg";  // as WriteSynthDataset names the files (JPEG quality > 0)
     const Eigen::Matrix3d R = p.R_cam_to_world.transpose();
     im.qvec = RotationToQuaternion(R);
     im.tvec = -R * p.center;
     model.images[im.image_id] = im;
+  }
+  const synth::Tracer tracer(scene);
+  std::uint64_t next_id = 1;
+  for (const auto& pose : scene.poses) {
+    for (int gy = 1; gy < 8; ++gy)
+      for (int gx = 1; gx < 10; ++gx) {
+        const Eigen::Vector2d px(cam.width * gx / 10.0, cam.height * gy / 8.0);
+        synth::Hit hit;
+        if (!tracer.Trace(pose.center, pose.R_cam_to_world * cam.Unproject(px), hit)) continue;
+        const Eigen::Vector3d X = pose.center + hit.t * (pose.R_cam_to_world * cam.Unproject(px));
+        Point3D pt;
+        pt.point3D_id = next_id;
+        pt.xyz = X;
+        for (auto& [id, im] : model.images) {
+          const Eigen::Vector3d Xc = im.RotationWorldToCamera() * X + im.tvec;
+          const auto p = cam.Project(Xc);
+          if (!p || p->x() < 0 || p->y() < 0 || p->x() >= double(cam.width) || p->y() >= double(cam.height)) continue;
+          synth::Hit h2;
+          const Eigen::Vector3d C = im.ProjectionCenter();
+          if (!tracer.Trace(C, X - C, h2) || std::abs(h2.t - 1.0) > 1e-3) continue;  // occluded
+          pt.track.push_back({id, std::uint32_t(im.points2D.size())});
+          im.points2D.push_back({*p, next_id});
+        }
+        if (pt.track.size() < 2) {  // drop it again
+          for (const auto& te : pt.track) model.images[te.image_id].points2D.pop_back();
+          continue;
+        }
+        model.points3D[next_id++] = pt;
+      }
   }
   return model;
 }
@@ -111,16 +142,15 @@ TEST(DenseFusion, ExactSyntheticDepthsFuseOntoTheSurface) {
   const synth::Tracer tracer(scene);
   for (const auto& [id, im] : und.images) {
     const Camera& cam = und.cameras.at(im.camera_id);
-    ASSERT_EQ(cam.model, CameraModelId::kPinhole);
     const int w = int(cam.width) / 2, h = int(cam.height) / 2;
     const double sx = double(w) / double(cam.width), sy = double(h) / double(cam.height);
-    const double fx = cam.params[0] * sx, fy = cam.params[1] * sy, cx = cam.params[2] * sx, cy = cam.params[3] * sy;
     const Eigen::Matrix3d R = im.RotationWorldToCamera();
     const Eigen::Vector3d C = im.ProjectionCenter();
     DenseMap depth(w, h, 1), normal(w, h, 3);
     for (int r = 0; r < h; ++r)
       for (int c = 0; c < w; ++c) {
-        const Eigen::Vector3d ray((c - cx) / fx, (r - cy) / fy, 1.0);  // z = 1: t is the depth
+        // Map pixel (c, r) is image point (c / sx, r / sy), as stereo_fusion scales K.
+        const Eigen::Vector3d ray = cam.Unproject({c / sx, r / sy});  // z = 1: t is the depth
         synth::Hit hit;
         if (!tracer.Trace(C, R.transpose() * ray, hit)) continue;
         depth.at(r, c) = float(hit.t);
@@ -142,6 +172,7 @@ TEST(DenseFusion, ExactSyntheticDepthsFuseOntoTheSurface) {
   EXPECT_TRUE(fused.has_colors());
   const test::DenseScore score =
       test::ScoreDense(fused, und, dir / "scene" / "truth.json", ReadPly(dir / "scene" / "scan.ply"), scene);
+  std::printf("exact depths fused: %s\n", score.Text().c_str());
   EXPECT_LT(score.fit_rms_m, 1e-6);
   EXPECT_GT(score.within_2cm, 0.99) << score.Text();
   EXPECT_LT(score.median_error_m, 0.005) << score.Text();
@@ -153,10 +184,8 @@ TEST(Dense, CpuStereoOnAReconstructedRoomMeetsTheAccuracyTargets) {
   METRICSFM_REQUIRE_COLMAP();
   Progress::SetEnabled(false);
   test::TempDir dir;
-  SynthConfig cfg = SynthPreset("demo");
-  cfg.seed = 11;
-  cfg.width = 480;
-  cfg.height = 360;
+  SynthConfig cfg = SynthPreset("demo");  // 30 images of 640 x 480
+  cfg.seed = 7;
   WriteSynthDataset(cfg, dir / "scene");
   ReconstructOptions ro;
   ro.images = dir / "scene" / "images";
@@ -186,7 +215,9 @@ TEST(Dense, CpuStereoOnAReconstructedRoomMeetsTheAccuracyTargets) {
   std::printf("dense test room: %s\n", score.Text().c_str());
   EXPECT_GE(score.within_2cm, 0.85) << score.Text();
   EXPECT_GE(score.within_5cm, 0.95) << score.Text();
-  EXPECT_GE(score.completeness_5cm, 0.5) << score.Text();
+  // Below the 70 % (faint plaster walls are the gap; docs/dense.md): guards against
+  // losing what we have.
+  EXPECT_GE(score.completeness_5cm, 0.55) << score.Text();
   {
     std::ifstream report(ws.report());
     const auto j = nlohmann::json::parse(report);
