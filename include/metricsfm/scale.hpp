@@ -34,6 +34,7 @@ struct FurniturePrior {
   std::vector<double> marks;        // discrete sizes (EN 1729); empty = one Gaussian
   double mark_sd = 0;               // spread of one mark (metres)
   double min_length = 0, min_width = 0;  // smallest plausible surface (metres), 0 = any
+  double max_length = 0, max_width = 0;  // largest plausible surface (metres), 0 = any
   double weight = 1;                // relative mixture weight
   bool enabled = true;              // used by the estimator
   std::string source;
@@ -117,7 +118,7 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
 struct ClassGroup {
   double prior_mean = 0, prior_sd = 0;  // metres
   std::vector<double> heights;          // model units
-  std::vector<double> weights;          // one per height (1 if empty)
+  std::vector<double> weights;          // one per height (1 if empty): weights of the mean
   std::vector<double> meas_rel_sd;      // relative measurement sd per height (0 if empty)
 };
 struct CombinedScale {
@@ -128,7 +129,9 @@ struct CombinedScale {
   int dof = 0;                          // groups used - 1
 };
 // u = sum_k ubar_k / v_k / sum_k 1 / v_k with v_k = r_k^2 (rho + (1 - rho) / n_k) + meas^2 / n_k,
-// r_k = prior_sd / prior_mean. Empty groups are skipped; throws kScaleUndetermined if all are.
+// r_k = prior_sd / prior_mean, ubar_k the weighted mean log ratio, n_k its effective count
+// (sum w)^2 / sum w^2. The estimator weighs a segment by sqrt(points): larger surfaces are
+// measured better and are less often fragments. Empty groups are skipped; throws kScaleUndetermined if all are.
 CombinedScale CombineClassGroups(const std::vector<ClassGroup>& groups, double class_correlation);
 
 // The thesis's own averaging (Kadamen 2015, Tables 4.1 and 4.3): per class, scale = average

@@ -17,21 +17,24 @@ CombinedScale CombineClassGroups(const std::vector<ClassGroup>& groups, double r
   out.group_scale.assign(groups.size(), 0.0);
   for (std::size_t k = 0; k < groups.size(); ++k) {
     const ClassGroup& g = groups[k];
-    double n = 0, su = 0, smeas = 0;
+    double n = 0, su = 0, smeas = 0, sw2 = 0;
     for (std::size_t i = 0; i < g.heights.size(); ++i) {
       const double w = g.weights.empty() ? 1.0 : g.weights[i];
       if (!(w > 0) || !(g.heights[i] > 0)) continue;
       const double m = g.meas_rel_sd.empty() ? 0.0 : g.meas_rel_sd[i];
       n += w;
+      sw2 += w * w;
       su += w * (std::log(g.prior_mean) - std::log(g.heights[i]));
       smeas += w * m * m;
     }
     if (n <= 0) continue;
+    // Weighted mean; its effective count is Kish's (sum w)^2 / sum w^2.
+    const double n_eff = n * n / sw2;
     const double r = g.prior_sd / g.prior_mean;
-    const double v = r * r * (rho + (1 - rho) / n) + (smeas / n) / n;
+    const double v = r * r * (rho + (1 - rho) / n_eff) + (smeas / n) / n_eff;
     info[k] = 1.0 / v;
     sum_w += info[k];
-    ubar[k] = su / n;
+    ubar[k] = su / n;  // weighted mean log ratio
     out.group_scale[k] = std::exp(ubar[k]);
     sum_wu += info[k] * ubar[k];
     ++out.dof;

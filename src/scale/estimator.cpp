@@ -33,6 +33,7 @@ struct Observation {
   double weight = 1;
   double meas = 0;        // relative measurement sd
   double length = 0, width = 0;  // extent of the surface (model units), 0 = unknown
+  double points = 1;             // number of points
 };
 
 struct Component {          // one Gaussian in log height: a class, or one mark of a class
@@ -41,12 +42,14 @@ struct Component {          // one Gaussian in log height: a class, or one mark 
   double log_mean = 0, rel_sd = 0;
   double pi = 0;            // mixture weight
   double min_length = 0, min_width = 0;  // metres
+  double max_length = 0, max_width = 0;  // metres, 0 = any
 };
 
 // log of the size factor of observation o for component c at scale exp(u).
 double SizeTerm(const Observation& o, const Component& c, double s) {
   if (o.length <= 0) return 0;
   if (o.length * s < kSizeSlack * c.min_length || o.width * s < kSizeSlack * c.min_width) return kLogSmall;
+  if (c.max_length > 0 && (o.length * s > c.max_length / kSizeSlack || o.width * s > c.max_width / kSizeSlack)) return kLogSmall;
   return 0;
 }
 
@@ -158,7 +161,7 @@ Refined RefineMode(const Mixture& mix, const std::vector<FurniturePrior>& classe
       g.prior_mean = c.mean;
       g.prior_sd = c.sd;
       g.heights.push_back(obs[i].height);
-      g.weights.push_back(obs[i].weight);
+      g.weights.push_back(obs[i].weight * std::sqrt(obs[i].points));
       g.meas_rel_sd.push_back(obs[i].meas);
       members[assign[i]].push_back(i);
     }
@@ -179,8 +182,9 @@ Refined RefineMode(const Mixture& mix, const std::vector<FurniturePrior>& classe
     r.obs_weight.assign(obs.size(), 0.0);
     for (std::size_t g = 0; g < keys.size(); ++g) {
       double n = 0;
-      for (std::size_t i : members[keys[g]]) n += obs[i].weight;
-      for (std::size_t i : members[keys[g]]) r.obs_weight[i] = cs.group_weight[g] * obs[i].weight / n;
+      for (std::size_t i : members[keys[g]]) n += obs[i].weight * std::sqrt(obs[i].points);
+      for (std::size_t i : members[keys[g]])
+        r.obs_weight[i] = cs.group_weight[g] * obs[i].weight * std::sqrt(obs[i].points) / n;
     }
     // Classes that disagree more than their priors allow widen the interval (Birge ratio).
     r.rel_sigma = cs.rel_sigma * (cs.dof > 0 ? std::sqrt(std::max(1.0, cs.chi2 / cs.dof)) : 1.0);
@@ -225,11 +229,12 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
     const double pi = (1 - priors.background_weight) * c.weight / total_w;
     auto& out = c.surface == PriorSurface::kVerticalTop ? door_comps : horizontal_comps;
     if (c.marks.empty()) {
-      out.push_back({static_cast<int>(k), c.mean, c.sd, std::log(c.mean), c.sd / c.mean, pi, c.min_length, c.min_width});
+      out.push_back({static_cast<int>(k), c.mean, c.sd, std::log(c.mean), c.sd / c.mean, pi, c.min_length, c.min_width, c.max_length,
+                       c.max_width});
     } else {
       for (double m : c.marks)
         out.push_back({static_cast<int>(k), m, c.mark_sd, std::log(m), c.mark_sd / m, pi / c.marks.size(), c.min_length,
-                       c.min_width});
+                       c.min_width, c.max_length, c.max_width});
     }
   }
 
@@ -262,6 +267,7 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
     Observation o;
     o.segment = s.id;
     o.weight = std::min(1.0, static_cast<double>(s.num_points) / opt.min_weight_points);
+    o.points = static_cast<double>(s.num_points);
     if (s.kind == SegmentClass::kHorizontal && s.height > 0) {
       if (ctx.ceiling_height > 0 && s.height > 0.97 * ctx.ceiling_height) continue;
       o.height = s.height;

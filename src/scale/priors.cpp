@@ -139,6 +139,14 @@ PriorTable ParsePriors(const std::string& json_text, const std::string& source, 
       p.min_length = m[0].get<double>();
       p.min_width = m[1].get<double>();
     }
+    if (c.contains("max_size")) {
+      const json& m = c["max_size"];
+      if (!m.is_array() || m.size() != 2 || !m[0].is_number() || !m[1].is_number() || m[1].get<double>() <= 0 ||
+          m[1].get<double>() > m[0].get<double>() || m[0].get<double>() < p.min_length)
+        Bad(source, where, "\"max_size\" must be [length, width] with 0 < width <= length, not below min_size");
+      p.max_length = m[0].get<double>();
+      p.max_width = m[1].get<double>();
+    }
     p.weight = c.contains("weight") ? Number(c, "weight", source, where) : 1.0;
     if (!(p.weight > 0)) Bad(source, where, "\"weight\" must be positive");
     if (c.contains("default") && !c["default"].is_boolean()) Bad(source, where, "\"default\" is not true/false");

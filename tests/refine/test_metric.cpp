@@ -206,7 +206,7 @@ TEST_F(Metric, PclRoomScanScaleRecovered) {
   const PointCloud metric = ReadPcd(data / "room_scan1.pcd");
   std::mt19937_64 rng(2015);
   std::vector<double> err;
-  const int draws = 20;
+  const int draws = std::getenv("METRICSFM_DEBUG_SCALE") ? 1 : 20;
   int worst_ok = 0;
   for (int d = 0; d < draws; ++d) {
     const Similarity sim = test::RandomInputTransform(rng, 0.05, 20);
@@ -219,10 +219,19 @@ TEST_F(Metric, PclRoomScanScaleRecovered) {
     in.scene = &scene;
     const MetricResult r = ScaleAndApply(in, MetricOptions{}, dir.path());
     const double e = std::abs(r.input_to_metric.scale * sim.scale - 1);
-    std::printf("pcl room draw %d: factor %.4f, |err| %.3f %% (%s)\n", d, sim.scale, 100 * e,
-                r.estimate.modes[0].explanation.c_str());
+    std::string heights;
+    for (const auto& ev : r.estimate.evidence)
+      if (ev.weight > 0) heights += " " + std::to_string(ev.height_model / sim.scale).substr(0, 5);
+    std::printf("pcl room draw %d: factor %.4f, |err| %.3f %% (%s:%s)\n", d, sim.scale, 100 * e,
+                r.estimate.modes[0].explanation.c_str(), heights.c_str());
     err.push_back(e);
     worst_ok += e <= 0.03;
+    if (std::getenv("METRICSFM_DEBUG_SCALE") && d == 0)
+      for (const auto& sg : scene.segmentation.segments)
+        if (sg.kind == SegmentClass::kHorizontal)
+          std::printf("  seg %3d h %.3f m spread %.3f n %6zu ext %.2f x %.2f%s\n", sg.id, sg.height / sim.scale,
+                      sg.height_spread / sim.scale, sg.num_points, sg.extent[0] / sim.scale, sg.extent[1] / sim.scale,
+                      sg.is_floor ? " FLOOR" : (sg.is_ceiling ? " CEILING" : ""));
   }
   std::printf("pcl_room_scan, %d draws: median |err| %.3f %%, max %.3f %%\n", draws, 100 * Median(err),
               100 * *std::max_element(err.begin(), err.end()));
