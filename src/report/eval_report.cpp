@@ -8,7 +8,7 @@
 #include "metricsfm/report.hpp"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using json = nlohmann::ordered_json;  // keeps the stages in pipeline order
 
 namespace metricsfm {
 namespace {

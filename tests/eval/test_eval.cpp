@@ -217,6 +217,17 @@ TEST_F(EvalPoses, TumTimestampsInterpolateAndStrechaCameras) {
   EXPECT_NEAR((cams[0].R_cam_to_world.transpose() * cams[0].R_cam_to_world - Eigen::Matrix3d::Identity()).norm(), 0, 1e-4);
 }
 
+TEST_F(EvalPoses, TumFramesMatchTheirTrajectory) {
+  METRICSFM_REQUIRE_SHARED_DATA(tum, "tum_fr3_long_office");
+  const auto poses = ReadReferencePoses(tum / "groundtruth.txt");
+  std::vector<std::pair<std::string, Eigen::Vector3d>> frames;
+  for (const auto& e : fs::directory_iterator(tum / "rgb")) frames.emplace_back(e.path().filename().string(), Eigen::Vector3d::Zero());
+  ASSERT_EQ(frames.size(), 17u);
+  const auto m = MatchPoses(frames, poses, 0.1);
+  EXPECT_EQ(m.size(), frames.size());  // the first frame lies 67 ms before the first pose
+  for (const auto& x : m) EXPECT_LT(x.reference.norm(), 10) << x.name;
+}
+
 // A synthetic room: the metric model is the truth moved, rotated and made 3 % too large, with
 // centimetre noise on the cameras. Evaluate's scale error must equal the one computed here,
 // independently, from truth.json's camera centres.
@@ -275,7 +286,9 @@ TEST_F(EvalSynthetic, ScaleErrorMatchesTruthCameras) {
   EXPECT_EQ(r.scale_error_source, "poses");
   EXPECT_EQ(r.matched_poses, names.size());
   EXPECT_NEAR(r.scale_error_pct, expected, 0.1);
-  EXPECT_NEAR(r.cloud_scale_error_pct, 3.0, 0.2);  // the clouds alone say the same
+  EXPECT_NEAR(r.cloud_scale_error_pct, 3.0, 0.2);
+  std::printf("[figures] synthetic: evaluate %.4f %%, independent from truth.json %.4f %%, clouds %.4f %%, constructed 3 %%\n",
+              r.scale_error_pct, expected, r.cloud_scale_error_pct);  // the clouds alone say the same
   // The model was rotated by Rm, so its z is not up: the gravity error is Rm's tilt.
   const double tilt = std::acos((Rm.transpose() * Eigen::Vector3d::UnitZ()).z()) * 180 / M_PI;
   EXPECT_NEAR(r.gravity_error_deg, tilt, 0.2);
