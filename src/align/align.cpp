@@ -180,7 +180,24 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
   ao.curvature = opt.curvature;
   ao.min_region_voxels = opt.min_region_voxels;
   ao.threads = opt.threads;
-  const planes::Analysis a = planes::Analyse(cloud.positions, ao, source);
+  planes::Analysis a = planes::Analyse(cloud.positions, ao, source);
+  // Sparse or noisy input (a sparse model's points3D): few voxels or little of them on planes.
+  // Then finer voxels and more tolerant region growing, still all relative to the cloud.
+  auto planar_share = [](const planes::Analysis& an) {
+    double w = 0;
+    for (const auto& r : an.regions)
+      if (r.eigenvalues(0) <= 0.04 * r.eigenvalues(1)) w += static_cast<double>(r.voxels.size());
+    return w / static_cast<double>(std::max<std::size_t>(1, an.voxels.size()));
+  };
+  if (a.voxels.size() < 20000 || planar_share(a) < 0.2) {
+    planes::AnalysisOptions fine = ao;
+    fine.voxel_factor = std::min(ao.voxel_factor, 1.5);
+    fine.smoothness_deg = 2 * ao.smoothness_deg;
+    fine.curvature = 2 * ao.curvature;
+    fine.min_region_voxels = std::max(8, ao.min_region_voxels / 2);
+    planes::Analysis b = planes::Analyse(cloud.positions, fine, source);
+    if (planar_share(b) > planar_share(a) || b.voxels.size() > 2 * a.voxels.size()) a = std::move(b);
+  }
 
   Alignment al;
   al.points = a.finite_points;
@@ -206,7 +223,7 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
       if (std::abs(p.normal.dot(big->normal)) < std::cos(10 * kDeg) ||
           std::abs(big->normal.dot(p.centroid - big->centroid)) > tol)
         other += p.weight;
-    if (other < 0.03 * V)
+    if (big->weight >= 0.5 * V && other < 0.03 * V)
       throw Error(ErrorKind::kBadInput, source + ": the cloud is a single plane (" +
                                             std::to_string(static_cast<long>(big->weight)) + " of " +
                                             std::to_string(a.voxels.size()) +

@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <thread>
@@ -188,7 +189,12 @@ Analysis Analyse(const std::vector<Eigen::Vector3f>& points, const AnalysisOptio
     throw Error(ErrorKind::kBadInput, where + ": only " + std::to_string(finite.size()) +
                                           " finite points, too few to find planes (need more than " +
                                           std::to_string(opt.k_neighbors) + ")");
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto t0 = Clock::now();
   a.spacing = PointSpacing(points, finite, threads);
+  a.t_spacing = since(t0);
+  t0 = Clock::now();
   if (!(a.spacing > 0)) throw Error(ErrorKind::kBadInput, where + ": all points coincide");
   a.voxel = opt.voxel_factor * a.spacing;
 
@@ -223,6 +229,8 @@ Analysis Analyse(const std::vector<Eigen::Vector3f>& points, const AnalysisOptio
     throw Error(ErrorKind::kBadInput, where + ": only " + std::to_string(a.voxels.size()) +
                                           " distinct positions after voxelising, too few to find planes");
 
+  a.t_voxels = since(t0);
+  t0 = Clock::now();
   // Normals and curvature (PCL, OpenMP) from the k nearest voxels.
   auto cloud = ToPcl(a.voxels);
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
@@ -247,6 +255,8 @@ Analysis Analyse(const std::vector<Eigen::Vector3f>& points, const AnalysisOptio
     }
   }
 
+  a.t_normals = since(t0);
+  t0 = Clock::now();
   ParallelRegionGrowing rg;
   rg.threads = threads;
   rg.setMinClusterSize(static_cast<pcl::uindex_t>(std::max(3, opt.min_region_voxels)));
@@ -264,6 +274,7 @@ Analysis Analyse(const std::vector<Eigen::Vector3f>& points, const AnalysisOptio
     return l.indices.front() < r.indices.front();
   });
 
+  a.t_regions = since(t0);
   a.voxel_region.assign(a.voxels.size(), -1);
   a.regions.resize(clusters.size());
   std::vector<Eigen::Vector3d> pts;

@@ -38,6 +38,8 @@ struct Analysis {
   std::vector<int> point_voxel;                 // per input point: voxel index, -1 when not finite
   std::vector<int> voxel_region;                // per voxel: region index, -1 when none
   std::vector<Region> regions;                  // largest first
+  // Wall-clock seconds of each step (for the benchmark).
+  double t_spacing = 0, t_voxels = 0, t_normals = 0, t_regions = 0;
 };
 
 // Indices of points with finite coordinates.

@@ -8,6 +8,7 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/region_growing.h>
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -28,6 +29,14 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double Seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU seconds of the whole process (all threads): on a busy shared machine the wall clock
+// measures the neighbours too.
+double CpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -109,13 +118,19 @@ int main(int argc, char** argv) {
   ao.smoothness_deg = defaults.smoothness_deg;
   ao.curvature = defaults.curvature;
   ao.min_region_voxels = defaults.min_segment_voxels;
-  std::vector<double> front, seg, full, ref;
+  std::vector<double> front, seg, full, ref, front_cpu, t_sp, t_vx, t_nm, t_rg;
   std::size_t regions = 0, ref_regions = 0, voxels = 0;
   double voxel = 0;
   for (int r = 0; r < repeat; ++r) {
     auto t0 = Clock::now();
+    const double c0 = CpuSeconds();
     const planes::Analysis a = planes::Analyse(cloud.positions, ao, "bench");
     front.push_back(Seconds(t0));
+    front_cpu.push_back(CpuSeconds() - c0);
+    t_sp.push_back(a.t_spacing);
+    t_vx.push_back(a.t_voxels);
+    t_nm.push_back(a.t_normals);
+    t_rg.push_back(a.t_regions);
     regions = a.regions.size();
     voxels = a.voxels.size();
     voxel = a.voxel;
@@ -137,6 +152,9 @@ int main(int argc, char** argv) {
   std::printf("points %zu\nvoxels %zu\nvoxel_size %.5g\nregions %zu\nthreads %d\nrepeats %d\n", cloud.size(), voxels,
               voxel, regions, threads, repeat);
   std::printf("front_end_s %.3f\nfront_end_mpts_per_s %.3f\n", Median(front), n / Median(front) / 1e6);
+  std::printf("front_end_cpu_s %.3f\nfront_end_mpts_per_cpu_s %.3f\n", Median(front_cpu), n / Median(front_cpu) / 1e6);
+  std::printf("step_spacing_s %.3f\nstep_voxels_s %.3f\nstep_normals_s %.3f\nstep_region_growing_s %.3f\n", Median(t_sp),
+              Median(t_vx), Median(t_nm), Median(t_rg));
   std::printf("segment_planes_s %.3f\nsegment_planes_mpts_per_s %.3f\n", Median(seg), n / Median(seg) / 1e6);
   std::printf("align_and_segment_s %.3f\nalign_and_segment_mpts_per_s %.3f\n", Median(full), n / Median(full) / 1e6);
   if (reference)
