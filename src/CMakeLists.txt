@@ -1,5 +1,5 @@
 # One static library per stage; the metricsfm program links them and adds no algorithms.
-metricsfm_add_stage(common SOURCES common/error.cpp common/progress.cpp)
+metricsfm_add_stage(common SOURCES common/error.cpp common/progress.cpp common/similarity.cpp DEPS Eigen3::Eigen)
 
 metricsfm_add_stage(io
   SOURCES io/atomic_file.cpp io/camera_models.cpp io/reconstruction.cpp io/model_binary.cpp
@@ -32,7 +32,8 @@ foreach(stage ${METRICSFM_LATER_STAGES})
   endif()
 endforeach()
 
-add_executable(metricsfm cli/main.cpp cli/cmd_pipeline.cpp cli/cmd_tools.cpp cli/cmd_synth.cpp)
+add_executable(metricsfm cli/main.cpp cli/cmd_pipeline.cpp cli/cmd_scale.cpp cli/cmd_evaluate.cpp cli/cmd_tools.cpp
+                         cli/cmd_synth.cpp)
 target_compile_options(metricsfm PRIVATE ${METRICSFM_WARNINGS})
 target_link_libraries(metricsfm PRIVATE metricsfm_io metricsfm_sfm metricsfm_synth ${METRICSFM_CLI_STAGES} CLI11::CLI11)
 set_target_properties(metricsfm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -10,22 +10,13 @@
 
 #include "metricsfm/align.hpp"
 #include "metricsfm/scale.hpp"
+#include "metricsfm/similarity.hpp"
 
 namespace metricsfm {
 
 struct Reconstruction;
 struct PointCloud;
 
-// p' = scale * rotation * p + translation.
-struct Similarity {
-  double scale = 1;
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-
-  Eigen::Vector3d Apply(const Eigen::Vector3d& p) const { return scale * (rotation * p) + translation; }
-  Eigen::Matrix4d Matrix() const;
-  Similarity After(const Similarity& first) const;  // this o first
-};
 
 // ---------------------------------------------------------------- refinement
 

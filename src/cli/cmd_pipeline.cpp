@@ -1,22 +1,17 @@
-// run, reconstruct, scale, evaluate: their interfaces as the issues define them. The stages
-// behind them arrive one issue at a time; until then a command checks its inputs and says
-// plainly which stages this build lacks (exit code 6, docs/cli.md).
+// run and reconstruct: photos or video to the sparse and dense model (and, for run, on to the
+// metric model through the scale stages of cmd_scale.cpp).
 #include <filesystem>
 
 #include <cstdio>
 
 #include "commands.hpp"
 #include "metricsfm/error.hpp"
+#include "metricsfm/dense.hpp"
 #include "metricsfm/sfm/reconstruct.hpp"
 
 namespace fs = std::filesystem;
 
 namespace metricsfm::cli {
-
-void StagesNotBuilt(const std::string& command, const std::string& stages) {
-  throw Error(ErrorKind::kNotBuilt, "'metricsfm " + command + "' needs stages not built yet: " + stages +
-                                        " (see docs/status.md)");
-}
 
 namespace {
 
@@ -77,6 +72,30 @@ void RunSparse(const InputOptions& in, const GlobalOptions& g) {
   if (!skipped.empty()) std::printf("resumed: %s already done (use --force to redo)\n", skipped.c_str());
 }
 
+void AddDenseBackend(CLI::App* cmd, std::string& backend) {
+  cmd->add_option("--dense-backend", backend, "Dense stereo: auto (COLMAP's on CUDA builds, else ours), cpu or colmap")
+      ->check(CLI::IsMember({"auto", "cpu", "colmap"}))
+      ->capture_default_str();
+}
+
+DenseBackend ParseDenseBackend(const std::string& name) {
+  return name == "cpu" ? DenseBackend::kCpu : name == "colmap" ? DenseBackend::kColmap : DenseBackend::kAuto;
+}
+
+// The dense half: WS/dense and WS/dense/fused.ply from the sparse model; prints its summary.
+void RunDense(const InputOptions& in, const std::string& backend, const GlobalOptions& g) {
+  DenseOptions opt;
+  opt.backend = ParseDenseBackend(backend);
+  opt.force = in.force;
+  opt.threads = g.threads;
+  opt.colmap = g.colmap;
+  opt.verbose = g.verbose;
+  Workspace ws(g.workspace);
+  const DenseSummary d = ReconstructDense(opt, ws);
+  std::printf("dense: %zu fused points from %zu images (%s stereo, %.1f s) -> %s%s\n", d.fused_points, d.images,
+              d.backend.c_str(), d.seconds, (ws.dense() / "fused.ply").c_str(), d.skipped ? " (resumed)" : "");
+}
+
 void CheckInputs(const InputOptions& in, const GlobalOptions& g) {
   if (in.images.empty() && in.video.empty()) throw Error(ErrorKind::kUsage, "give --images DIR or --video FILE");
   if (g.workspace.empty()) throw Error(ErrorKind::kUsage, "give --workspace DIR");
@@ -85,23 +104,23 @@ void CheckInputs(const InputOptions& in, const GlobalOptions& g) {
   if (!in.video.empty() && !fs::is_regular_file(in.video)) ThrowBadInput(in.video, "", "no such video file");
 }
 
-constexpr const char* kReconstructStages = "dense (issue #4)";
-constexpr const char* kScaleStages = "align, segment (issue #5), scale, refine (issue #6)";
 
 }  // namespace
 
 void AddRun(CLI::App& app, GlobalOptions& g) {
   auto* cmd = app.add_subcommand("run", "Photos or video in, metric model out: reconstruct, align, segment, scale");
   auto in = std::make_shared<InputOptions>();
-  auto region = std::make_shared<std::string>("EU");
-  auto priors = std::make_shared<std::string>();
+  auto scale = std::make_shared<ScaleCommandOptions>();
+  auto backend = std::make_shared<std::string>("auto");
   AddInputs(cmd, *in);
-  cmd->add_option("--region", *region, "Furniture standards region: US, EU, UK, Asia")->capture_default_str();
-  cmd->add_option("--priors", *priors, "Furniture priors table (JSON) to use instead of the bundled one");
-  cmd->callback([in, &g] {
+  AddDenseBackend(cmd, *backend);
+  AddScaleOptions(cmd, *scale);
+  cmd->callback([in, scale, backend, &g] {
     CheckInputs(*in, g);
+    if (!scale->priors.empty() && !fs::is_regular_file(scale->priors)) ThrowBadInput(scale->priors, "", "no such priors file");
     RunSparse(*in, g);
-    StagesNotBuilt("run", std::string(kReconstructStages) + "; " + kScaleStages);
+    RunDense(*in, *backend, g);
+    RunScaleStages(*scale, g);
   });
 }
 
@@ -110,50 +129,11 @@ void AddReconstruct(CLI::App& app, GlobalOptions& g) {
   auto in = std::make_shared<InputOptions>();
   auto backend = std::make_shared<std::string>("auto");
   AddInputs(cmd, *in);
-  cmd->add_option("--dense-backend", *backend, "Dense stereo: auto, cpu or colmap (CUDA builds)")
-      ->check(CLI::IsMember({"auto", "cpu", "colmap"}))
-      ->capture_default_str();
-  cmd->callback([in, &g] {
+  AddDenseBackend(cmd, *backend);
+  cmd->callback([in, backend, &g] {
     CheckInputs(*in, g);
     RunSparse(*in, g);
-    StagesNotBuilt("reconstruct", kReconstructStages);
-  });
-}
-
-void AddScale(CLI::App& app, GlobalOptions& g) {
-  auto* cmd = app.add_subcommand("scale", "Metric scale of a workspace, a COLMAP model or a point cloud");
-  auto model = std::make_shared<std::string>();
-  auto cloud = std::make_shared<std::string>();
-  auto* m = cmd->add_option("--model", *model, "COLMAP model folder (cameras, images, points3D)");
-  auto* c = cmd->add_option("--cloud", *cloud, "Point cloud (PLY, PCD, XYZ)");
-  m->excludes(c);
-  cmd->callback([model, cloud, &g] {
-    if (model->empty() && cloud->empty() && g.workspace.empty())
-      throw Error(ErrorKind::kUsage, "give --workspace DIR, --model DIR or --cloud FILE");
-    if (!cloud->empty() && !fs::is_regular_file(*cloud)) ThrowBadInput(*cloud, "", "no such point cloud file");
-    if (!model->empty() && !fs::is_directory(*model)) ThrowBadInput(*model, "", "no such model folder");
-    StagesNotBuilt("scale", kScaleStages);
-  });
-}
-
-void AddEvaluate(CLI::App& app, GlobalOptions& g) {
-  auto* cmd = app.add_subcommand("evaluate", "Score a metric model against a laser scan or reference poses");
-  auto reference = std::make_shared<std::string>();
-  auto poses = std::make_shared<std::string>();
-  auto model = std::make_shared<std::string>();
-  auto cloud = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>();
-  cmd->add_option("--reference", *reference, "Reference scan (PLY, PCD, XYZ, PTS, PTX, LAS)");
-  cmd->add_option("--reference-poses", *poses, "Reference cameras: COLMAP model, TUM trajectory or truth.json");
-  cmd->add_option("--model", *model, "COLMAP model to score instead of WS/metric");
-  cmd->add_option("--cloud", *cloud, "Point cloud to score instead of WS/metric/fused.ply");
-  cmd->add_option("--out", *out, "Output folder (default WS/eval)");
-  cmd->callback([reference, poses, &g, model, cloud] {
-    if (reference->empty() && poses->empty()) throw Error(ErrorKind::kUsage, "give --reference SCAN and/or --reference-poses FILE");
-    if (g.workspace.empty() && model->empty() && cloud->empty())
-      throw Error(ErrorKind::kUsage, "give --workspace DIR, --model DIR or --cloud FILE");
-    if (!reference->empty() && !fs::exists(*reference)) ThrowBadInput(*reference, "", "no such reference file");
-    StagesNotBuilt("evaluate", "eval, report (issue #7)");
+    RunDense(*in, *backend, g);
   });
 }
 

@@ -15,6 +15,16 @@ struct GlobalOptions {
   std::string colmap;  // explicit path to the colmap binary
 };
 
+// Options of the scale stage, shared by `scale` and `run`.
+struct ScaleCommandOptions {
+  std::string model, cloud;  // instead of the workspace's own model and cloud
+  std::string region;        // "" = the priors table's default region
+  std::string priors;        // a user's table instead of the bundled one
+};
+void AddScaleOptions(CLI::App* cmd, ScaleCommandOptions& options);
+// align + segment -> WS/aligned, scale + refine -> WS/metric, WS/report.html; prints a summary.
+void RunScaleStages(const ScaleCommandOptions& options, const GlobalOptions& global);
+
 void AddRun(CLI::App& app, GlobalOptions& global);
 void AddReconstruct(CLI::App& app, GlobalOptions& global);
 void AddScale(CLI::App& app, GlobalOptions& global);
@@ -23,7 +33,5 @@ void AddSynth(CLI::App& app, GlobalOptions& global);
 void AddConvert(CLI::App& app, GlobalOptions& global);
 void AddInfo(CLI::App& app, GlobalOptions& global);
 
-// Throws kNotBuilt: the stages that this build does not have yet, by name.
-[[noreturn]] void StagesNotBuilt(const std::string& command, const std::string& stages);
 
 }  // namespace metricsfm::cli

@@ -71,21 +71,6 @@ struct HeightPriorCost {
 
 }  // namespace
 
-Eigen::Matrix4d Similarity::Matrix() const {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.topLeftCorner<3, 3>() = scale * rotation;
-  m.topRightCorner<3, 1>() = translation;
-  return m;
-}
-
-Similarity Similarity::After(const Similarity& first) const {
-  Similarity out;
-  out.scale = scale * first.scale;
-  out.rotation = rotation * first.rotation;
-  out.translation = scale * (rotation * first.translation) + translation;
-  return out;
-}
-
 RefineResult RefineSimilarity(const RefineInputs& in) {
   if (!(in.initial_scale > 0) || !std::isfinite(in.initial_scale))
     throw Error(ErrorKind::kInternal, "refinement needs a positive initial scale");
