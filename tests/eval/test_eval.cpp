@@ -451,3 +451,71 @@ TEST_F(EvalBadInput, MillimetresNoOverlapEmpty) {
   const nlohmann::json kept = nlohmann::json::parse(ReadFileToString(tmp / "eval" / "eval.json"));
   EXPECT_DOUBLE_EQ(kept["reference"]["unit_scale"].get<double>(), 0.001);
 }
+
+// A workspace: WS/metric/fused.ply with a table top at 0.74 m, transform.json evidence naming
+// the table's segment, segments.json locating it; the reference is the room moved (floor at
+// z = -1.2). The table is found in the reference at its height, the floor offset is ~0, and the
+// stage lands in WS/report.json.
+TEST_F(EvalSynthetic, WorkspaceHeightsFloorAndStage) {
+  TempDir tmp;
+  const fs::path ws = tmp / "ws";
+  PointCloud room;
+  const Eigen::Vector3f size(5, 4, 2.6f);
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      for (float u = 0; u <= size[a]; u += 0.04f)
+        for (float v = 0; v <= size[b]; v += 0.04f) {
+          Eigen::Vector3f p;
+          p[axis] = side ? size[axis] : 0.0f;
+          p[a] = u;
+          p[b] = v;
+          room.positions.push_back(p);
+        }
+    }
+  for (float u = 1; u <= 2.2f; u += 0.02f)  // table top, 1.2 x 0.8 m, and a cabinet as an L-shaped asymmetry
+    for (float v = 1; v <= 1.8f; v += 0.02f) room.positions.emplace_back(u, v, 0.74f);
+  for (float u = 3.5f; u <= 4.9f; u += 0.02f)
+    for (float w = 0; w <= 1.1f; w += 0.02f) room.positions.emplace_back(u, 3.4f, w);
+  fs::create_directories(ws / "metric");
+  WritePly(room, ws / "metric" / "fused.ply");
+  const double scale = 0.5;  // metres per aligned unit
+  WriteText(ws / "metric" / "transform.json", R"({"scale": 0.5, "scale_sigma": 0.005, "scale_interval95": [0.49, 0.51], "status": "ok",
+    "evidence": [{"segment": 4, "class": "table_top", "height_model": 1.48, "height_m": 0.74, "prior_mean_m": 0.74, "prior_sigma_m": 0.015, "weight": 1}]})");
+  fs::create_directories(ws / "aligned");
+  WriteText(ws / "aligned" / "segments.json", "{\"segments\": [{\"id\": 4, \"class\": \"horizontal\", \"centroid\": [" + std::to_string(1.6 / scale) + ", " +
+                                                  std::to_string(1.4 / scale) + ", 1.48], \"height\": 1.48}]}");
+  WriteText(ws / "report.json", R"({"stages": {"mapping": {"seconds": 12.5, "registered": 30}}, "warnings": []})");
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d t(2, -1, -1.2);
+  // The reference has the table 2 cm lower than the model claims.
+  PointCloud ref = Apply(room, 1, R, t);
+  for (auto& p : ref.positions)
+    if (std::abs(p.z() - (0.74 - 1.2)) < 1e-4) p.z() -= 0.02f;
+  WritePly(ref, tmp / "ref.ply");
+  EvalOptions o;
+  o.workspace = ws;
+  o.reference = tmp / "ref.ply";
+  o.initial = InitialAlignment::kTransform;
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.block<3, 3>(0, 0) = Eigen::AngleAxisd(0.31, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // 0.6 deg and 5 cm off
+  T.block<3, 1>(0, 3) = t + Eigen::Vector3d(0.05, 0, 0);
+  o.initial_transform = T;
+  o.threads = 2;
+  const EvalResult r = Evaluate(o);
+  EXPECT_NEAR(r.scale_error_pct, 0, 0.1);
+  EXPECT_LT(RotationAngleDeg(r.model_to_reference.block<3, 3>(0, 0) * R.transpose()), 0.05);
+  EXPECT_NEAR(r.floor_offset_m, 0, 0.005);
+  EXPECT_NEAR(r.gravity_error_deg, 0, 0.05);
+  ASSERT_EQ(r.heights.size(), 1u);
+  EXPECT_EQ(r.heights[0].cls, "table_top");
+  EXPECT_NEAR(r.heights[0].model_m, 0.74, 1e-9);
+  EXPECT_NEAR(r.heights[0].reference_m, 0.72, 0.005);
+  const nlohmann::json j = nlohmann::json::parse(ReadFileToString(ws / "eval" / "eval.json"));
+  EXPECT_DOUBLE_EQ(j["stages"]["mapping"]["seconds"].get<double>(), 12.5);
+  EXPECT_NEAR(j["heights"][0]["difference_m"].get<double>(), 0.02, 0.005);
+  const nlohmann::json report = nlohmann::json::parse(ReadFileToString(ws / "report.json"));
+  EXPECT_TRUE(report["stages"].contains("evaluate"));
+  EXPECT_TRUE(fs::exists(ws / "eval" / "report.html"));
+  EXPECT_TRUE(fs::exists(ws / "eval" / "distances.ply"));
+}
