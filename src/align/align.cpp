@@ -189,14 +189,15 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
       if (r.eigenvalues(0) <= 0.04 * r.eigenvalues(1)) w += static_cast<double>(r.voxels.size());
     return w / static_cast<double>(std::max<std::size_t>(1, an.voxels.size()));
   };
-  if (a.voxels.size() < 20000 || planar_share(a) < 0.2) {
+  if (a.voxels.size() < 2000 || planar_share(a) < 0.2) {
     planes::AnalysisOptions fine = ao;
     fine.voxel_factor = std::min(ao.voxel_factor, 1.5);
     fine.smoothness_deg = 2 * ao.smoothness_deg;
     fine.curvature = 2 * ao.curvature;
     fine.min_region_voxels = std::max(8, ao.min_region_voxels / 2);
     planes::Analysis b = planes::Analyse(cloud.positions, fine, source);
-    if (planar_share(b) > planar_share(a) || b.voxels.size() > 2 * a.voxels.size()) a = std::move(b);
+    if (planar_share(b) > planar_share(a) || (a.voxels.size() < 2000 && b.voxels.size() > 2 * a.voxels.size()))
+      a = std::move(b);
   }
 
   Alignment al;
