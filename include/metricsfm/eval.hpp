@@ -107,6 +107,15 @@ struct EvalResult {
 // unreadable, empty, mis-scaled (millimetres) or non-overlapping inputs, naming the file.
 EvalResult Evaluate(const EvalOptions& options);
 
+// Helpers for the command line.
+// "auto", "poses", "transform", "features", "identity"; kUsage otherwise.
+InitialAlignment ParseInitialAlignment(const std::string& name);
+// "m", "cm", "mm", "in", "ft" or a positive factor ("0.001") -> metres per reference unit; kUsage otherwise.
+double ParseUnitScale(const std::string& unit);
+// A rigid 4x4 model -> reference from a file: 16 numbers (row-major text) or JSON with "matrix"
+// (as transform.json). Refuses (kBadInput) a matrix that scales: evaluate never rescales.
+Eigen::Matrix4d ReadRigidTransform(const std::filesystem::path& path);
+
 // ---------------------------------------------------------------------------------------------
 // Building blocks (used by Evaluate, exposed for tests and other tools).
 

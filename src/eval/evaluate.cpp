@@ -167,9 +167,9 @@ double ReferenceUnitScale(const EvalOptions& o, const PointCloud& model, const P
   const double ratio = dr / dm;
   const std::string sizes = Fmt("its extent is %.4g units against the model's %.3g m (%.0fx)", dr, dm, ratio);
   if (ratio > 300 && ratio < 3000)
-    ThrowBadInput(o.reference.string(), "", "looks like millimetres: " + sizes + "; convert it to metres or give its unit (--reference-unit mm)");
+    ThrowBadInput(o.reference.string(), "", "looks like millimetres: " + sizes + "; convert it to metres or give its unit (--reference-unit 0.001)");
   if (ratio > 30 && ratio <= 300)
-    ThrowBadInput(o.reference.string(), "", "looks like centimetres: " + sizes + "; convert it to metres or give its unit (--reference-unit cm)");
+    ThrowBadInput(o.reference.string(), "", "looks like centimetres: " + sizes + "; convert it to metres or give its unit (--reference-unit 0.01)");
   if (ratio >= 3000 || ratio > 30)
     ThrowBadInput(o.reference.string(), "", "is not in the model's units: " + sizes);
   if (ratio < 1.0 / 30)

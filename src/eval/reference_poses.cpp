@@ -187,4 +187,56 @@ std::vector<PoseMatch> MatchPoses(const std::vector<std::pair<std::string, Eigen
   return matches;
 }
 
+InitialAlignment ParseInitialAlignment(const std::string& name) {
+  if (name == "auto") return InitialAlignment::kAuto;
+  if (name == "poses") return InitialAlignment::kPoses;
+  if (name == "transform") return InitialAlignment::kTransform;
+  if (name == "features") return InitialAlignment::kFeatures;
+  if (name == "identity") return InitialAlignment::kIdentity;
+  throw Error(ErrorKind::kUsage, "unknown initial alignment '" + name + "' (auto, poses, transform, features, identity)");
+}
+
+double ParseUnitScale(const std::string& unit) {
+  if (unit == "m") return 1.0;
+  if (unit == "cm") return 0.01;
+  if (unit == "mm") return 0.001;
+  if (unit == "in") return 0.0254;
+  if (unit == "ft") return 0.3048;
+  double f = 0;
+  auto [p, ec] = std::from_chars(unit.data(), unit.data() + unit.size(), f);
+  if (ec != std::errc() || p != unit.data() + unit.size() || !(f > 0) || !std::isfinite(f))
+    throw Error(ErrorKind::kUsage, "unknown reference unit '" + unit + "' (m, cm, mm, in, ft or metres per unit)");
+  return f;
+}
+
+Eigen::Matrix4d ReadRigidTransform(const fs::path& path) {
+  const std::string text = ReadFileToString(path);
+  std::vector<double> v;
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && text[first] == '{') {
+    try {
+      const auto j = nlohmann::json::parse(text);
+      for (const auto& row : j.at("matrix"))
+        for (const auto& x : row) v.push_back(x.get<double>());
+    } catch (const nlohmann::json::exception& e) {
+      ThrowBadInput(path.string(), "", std::string("expected JSON with a 4x4 \"matrix\": ") + e.what());
+    }
+  } else {
+    std::istringstream in(text);
+    double x;
+    while (in >> x) v.push_back(x);
+    if (!in.eof()) ThrowBadInput(path.string(), "", "expected 16 numbers (a row-major 4x4 matrix)");
+  }
+  if (v.size() != 16) ThrowBadInput(path.string(), "", "expected a 4x4 matrix, found " + std::to_string(v.size()) + " numbers");
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = v[static_cast<std::size_t>(4 * r + c)];
+  const Eigen::Matrix3d A = M.block<3, 3>(0, 0);
+  const double s = std::cbrt(A.determinant());
+  if (!M.allFinite() || std::abs(s - 1) > 1e-3 || (A.transpose() * A - Eigen::Matrix3d::Identity()).norm() > 1e-3 ||
+      M.row(3).head<3>().norm() > 1e-9 || std::abs(M(3, 3) - 1) > 1e-9)
+    ThrowBadInput(path.string(), "", "not a rigid motion (scale " + std::to_string(s) + "): evaluate never rescales the model");
+  return M;
+}
+
 }  // namespace metricsfm

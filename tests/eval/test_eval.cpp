@@ -174,6 +174,21 @@ TEST_F(EvalReaders, LasVersionsAndPointFormats) {
   EXPECT_NE(ErrorMessage([&] { ReadReferenceCloud(tmp / "z.las"); }).find("LAZ"), std::string::npos);
 }
 
+TEST_F(EvalReaders, CommandLineHelpers) {
+  TempDir tmp;
+  EXPECT_EQ(ParseInitialAlignment("features"), InitialAlignment::kFeatures);
+  ErrorMessage([] { ParseInitialAlignment("icp"); }, ErrorKind::kUsage);
+  EXPECT_DOUBLE_EQ(ParseUnitScale("mm"), 0.001);
+  EXPECT_DOUBLE_EQ(ParseUnitScale("0.5"), 0.5);
+  ErrorMessage([] { ParseUnitScale("furlong"); }, ErrorKind::kUsage);
+  WriteText(tmp / "t.txt", "0 -1 0 1\n1 0 0 2\n0 0 1 3\n0 0 0 1\n");
+  const Eigen::Matrix4d T = ReadRigidTransform(tmp / "t.txt");
+  EXPECT_DOUBLE_EQ(T(0, 1), -1);
+  EXPECT_DOUBLE_EQ(T(2, 3), 3);
+  WriteText(tmp / "t.json", R"({"scale": 2, "matrix": [[2,0,0,0],[0,2,0,0],[0,0,2,0],[0,0,0,1]]})");
+  EXPECT_NE(ErrorMessage([&] { ReadRigidTransform(tmp / "t.json"); }).find("never rescales"), std::string::npos);
+}
+
 TEST_F(EvalDistances, KdTreeEqualsBruteForce) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-2, 2);
