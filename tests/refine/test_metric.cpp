@@ -127,7 +127,7 @@ TEST_F(Metric, DrawnHeightsWithDistractorsMatchTheOracle) {
   std::mt19937_64 rng(22);
   std::vector<double> err, oracle;
   int covered = 0, refused = 0;
-  const int seeds = 24;
+  const int seeds = 40;
   for (int seed = 101; seed < 101 + seeds; ++seed) {
     test::TempDir dir;
     SynthConfig cfg;
