@@ -30,11 +30,12 @@ rc=$?
 set -e
 case $rc in
   0)
-    echo "demo: results in $WS/ (metric model in $WS/metric/, report in $WS/report.html)"
-    [ -f "$WS/metric/transform.json" ] && grep -E '"scale"|"scale_sigma"' "$WS/metric/transform.json" || true
+    echo "demo: metric model in $WS/metric/, report in $WS/report.html"
+    echo "demo: scoring it against the scene's truth (the synthetic laser scan and camera poses)"
+    "$BIN" evaluate --workspace "$WS" --reference "$SCENE/scan.ply" --reference-poses "$SCENE/truth.json"
     ;;
-  6)
-    echo "demo: the stages named above are not built yet (docs/status.md); the scene is in $SCENE/"
+  5)
+    echo "demo: the furniture could not fix the scale (message above); the aligned model is in $WS/metric/unscaled/"
     ;;
   *)
     echo "demo: metricsfm run failed with exit code $rc (docs/cli.md)"
