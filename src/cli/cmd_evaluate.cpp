@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <vector>
 
 #include "commands.hpp"
 #include "metricsfm/error.hpp"
@@ -16,6 +17,7 @@ namespace {
 struct EvaluateCommandOptions {
   std::string reference, poses, model, cloud, out, initial = "auto";
   double unit = 0;
+  std::vector<double> up;  // gravity up in the reference frame
 };
 
 InitialAlignment ParseInitial(const std::string& name) {
@@ -60,6 +62,8 @@ void AddEvaluate(CLI::App& app, GlobalOptions& g) {
       ->capture_default_str();
   cmd->add_option("--reference-unit", o->unit, "Metres per reference unit (0: detect; 0.001 for millimetres)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--reference-up", o->up, "Up direction in the reference frame, three numbers (default 0 0 1)")
+      ->expected(3);
   cmd->callback([o, &g] {
     if (o->reference.empty() && o->poses.empty())
       throw Error(ErrorKind::kUsage, "give --reference SCAN and/or --reference-poses FILE");
@@ -76,6 +80,11 @@ void AddEvaluate(CLI::App& app, GlobalOptions& g) {
     e.out = o->out;
     e.initial = ParseInitial(o->initial);
     e.reference_unit_scale = o->unit;
+    if (!o->up.empty()) {
+      const Eigen::Vector3d up(o->up[0], o->up[1], o->up[2]);
+      if (!(up.norm() > 0)) throw Error(ErrorKind::kUsage, "--reference-up needs a non-zero direction");
+      e.reference_up = up.normalized();
+    }
     e.threads = g.threads;
     const EvalResult r = Evaluate(e);
     fs::path out = e.out;  // where Evaluate wrote (its default, docs/evaluation.md)

@@ -2,6 +2,7 @@
 // and maps errors to the exit codes documented in docs/cli.md.
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "commands.hpp"
 #include "metricsfm/error.hpp"
@@ -41,7 +42,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "metricsfm: %s (see metricsfm --help)\n", e.what());
     return ExitCode(ErrorKind::kUsage);
   } catch (const Error& e) {
-    std::fprintf(stderr, "metricsfm: %s: %s\n", ErrorKindName(e.kind()), e.what());
+    const std::string kind = ErrorKindName(e.kind()), message = e.what();
+    if (message.rfind(kind + ":", 0) == 0)  // the message already names its class
+      std::fprintf(stderr, "metricsfm: %s\n", message.c_str());
+    else
+      std::fprintf(stderr, "metricsfm: %s: %s\n", kind.c_str(), message.c_str());
     return ExitCode(e.kind());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "metricsfm: internal error: %s\n", e.what());
