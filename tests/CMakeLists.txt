@@ -25,7 +25,7 @@ metricsfm_add_test(test_sfm SOURCES sfm/test_colmap_runner.cpp sfm/test_colmap_i
                            sfm/test_matching.cpp
                    DEPS metricsfm_synth opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_videoio)
 metricsfm_add_test(test_synth SOURCES synth/test_synth.cpp DEPS metricsfm_synth)
-metricsfm_add_test(test_cli SOURCES cli/test_cli.cpp)
+metricsfm_add_test(test_cli SOURCES cli/test_cli.cpp DEPS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli metricsfm)
 
 # Tests of the later stages live beside their sources' names: tests/<stage>/CMakeLists.txt.
