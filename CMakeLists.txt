@@ -5,8 +5,9 @@ project(metricsfm VERSION 0.1.0 LANGUAGES C CXX)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# -O2, not CMake's -O3: the -O3 build of the scale command crashed in a way no -O1/-O2 build
-# (AddressSanitizer included) reproduces; until that is understood, -O2 (as Debian builds) it is.
+# -O2 (as Debian builds), not CMake's -O3: an incremental -O3 build of the scale command once
+# crashed; clean -O3 -g -DNDEBUG and ASan builds do not reproduce it (likely objects left stale
+# by headers edited during a build). Go back to -O3 once a clean -O3 Release passes the suite.
 string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 string(REPLACE "-O3" "-O2" CMAKE_C_FLAGS_RELEASE "${CMAKE_C_FLAGS_RELEASE}")
 set(CMAKE_CXX_STANDARD 20)
