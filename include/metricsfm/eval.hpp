@@ -99,6 +99,7 @@ struct EvalResult {
   double icp_rms_m = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::pair<std::string, double>> step_seconds;  // load_model, initial_alignment, ... (wall time)
   double seconds = 0;
+  std::filesystem::path out_dir;  // where eval.json, distances.ply and report.html were written
 };
 
 // Reads the model and the references named by `options`, registers, scores, and writes

@@ -87,13 +87,7 @@ void AddEvaluate(CLI::App& app, GlobalOptions& g) {
     }
     e.threads = g.threads;
     const EvalResult r = Evaluate(e);
-    fs::path out = e.out;  // where Evaluate wrote (its default, docs/evaluation.md)
-    if (out.empty() && !e.workspace.empty()) out = e.workspace / "eval";
-    if (out.empty()) {
-      const fs::path base = !e.cloud.empty() ? e.cloud : e.model_dir;
-      out = base.parent_path() / (base.filename().string() + "_eval");
-    }
-    PrintResult(r, out);
+    PrintResult(r, r.out_dir);
   });
 }
 

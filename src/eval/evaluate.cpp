@@ -471,6 +471,7 @@ EvalResult Evaluate(const EvalOptions& o) {
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const fs::path out = OutDir(o, m);
   fs::create_directories(out);
+  res.out_dir = out;
   ordered_json j;
   j["format"] = "metricsfm-eval";
   j["version"] = 1;
