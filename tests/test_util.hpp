@@ -63,6 +63,10 @@ inline std::filesystem::path SharedData(const std::string& name) {
 // True when a colmap binary is on PATH (or METRICSFM_COLMAP).
 bool ColmapAvailable();
 
+// The first n Strecha images (0000.jpg, ...) of `src` resized to `width` pixels, as PNG in `dst`:
+// the real photos at a size a test can reconstruct in seconds.
+void PrepareStrechaImages(const std::filesystem::path& src, const std::filesystem::path& dst, int n, int width);
+
 #define METRICSFM_REQUIRE_COLMAP() \
   if (!::metricsfm::test::ColmapAvailable()) GTEST_SKIP() << "colmap not installed: run tools/setup.sh"
 

@@ -16,6 +16,7 @@ struct Alignment {
   Eigen::Vector3d up_input = Eigen::Vector3d::UnitZ();  // up in input coordinates (unit)
   double confidence = 0.0;             // 0..1
   bool floor_found = false;            // false: the lowest horizontal support, not a floor
+  double floor_share = 0.0;            // share of the cloud's voxels on the floor's level (found: >= 2 %)
   std::string up_source;               // "cameras+planes", "planes", ...
   std::size_t points = 0;              // finite input points used
   // Added for issue #5:

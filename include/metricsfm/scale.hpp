@@ -65,6 +65,7 @@ const std::string& BundledPriorsJson();
 
 struct ScaleContext {
   bool floor_found = true;          // Alignment::floor_found
+  double floor_share = 0;           // Alignment::floor_share
   double ceiling_height = 0;        // model units above the floor; 0 = unknown
   std::vector<double> camera_heights;  // model units above the floor (images), may be empty
 };
@@ -75,7 +76,11 @@ struct ScaleOptions {
   int min_assigned = 2;             // refuse when fewer segments fit a furniture class
   double min_weight_points = 60;    // a segment with fewer points counts partially
   std::size_t min_points = 12;      // segments with fewer points are ignored
-  bool require_floor = true;        // refuse when the alignment found no floor
+  bool require_floor = true;        // refuse when the alignment found no floor, unless ...
+  // ... it was seen in parts (at least this share of the cloud on its level) and the cameras, at
+  // the estimated scale, stand where hand-held cameras are held above a floor (median height).
+  double min_partial_floor_share = 0.005;
+  double min_camera_height_m = 1.0, max_camera_height_m = 2.0;
   bool use_room_priors = true;      // weak ceiling / camera height priors to rank modes
   double grid_step = 0.0005;        // in log s
 };
@@ -104,6 +109,7 @@ struct ScaleEstimate {
   std::vector<ScaleEvidence> evidence;   // every candidate segment, assigned or not
   std::vector<ScaleMode> modes;          // best first; modes[0] is the estimate's
   std::string region;
+  std::vector<std::string> warnings;     // e.g. the floor was seen only in parts
 };
 
 // The furniture scale of `segments` (heights in model units). Throws kScaleUndetermined with a

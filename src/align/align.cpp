@@ -341,6 +341,7 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
   for (const auto& v : a.voxels)
     if (u.dot(v.cast<double>()) < al.floor_offset - tol) ++below;
   const double below_frac = static_cast<double>(below) / V;
+  al.floor_share = floor_weight / V;
   al.floor_found = below_frac <= 0.03 && floor_weight >= 0.02 * V;
   if (!al.floor_found)
     al.warnings.push_back("no clear floor: using the lowest horizontal support (" +

@@ -25,6 +25,9 @@ struct InputOptions {
   int max_features = 8192;
   double contrast = 0.02;
   bool plain_sift = false;
+  std::string camera_model;
+  std::vector<double> camera_params;
+  bool fix_intrinsics = false;
 };
 
 void AddInputs(CLI::App* cmd, InputOptions& in) {
@@ -44,6 +47,11 @@ void AddInputs(CLI::App* cmd, InputOptions& in) {
   cmd->add_option("--sift-contrast", in.contrast, "SIFT contrast threshold (lower finds more features on faint texture)")
       ->check(CLI::Range(0.001, 0.2))
       ->capture_default_str();
+  cmd->add_option("--camera-model", in.camera_model,
+                  "Known calibration: COLMAP camera model for every image (e.g. PINHOLE), with --camera-params");
+  cmd->add_option("--camera-params", in.camera_params, "Its parameters in COLMAP's order, comma-separated (e.g. fx,fy,cx,cy)")
+      ->delimiter(',');
+  cmd->add_flag("--fix-intrinsics", in.fix_intrinsics, "The mapper keeps focal length and distortion as given");
 }
 
 // The sparse half of the reconstruction, shared by run and reconstruct; prints its summary.
@@ -59,6 +67,9 @@ void RunSparse(const InputOptions& in, const GlobalOptions& g) {
   opt.features.max_features = in.max_features;
   opt.features.root_sift = !in.plain_sift;
   opt.features.contrast_threshold = in.contrast;
+  opt.camera_model = in.camera_model;
+  opt.camera_params = in.camera_params;
+  opt.fix_intrinsics = in.fix_intrinsics;
   opt.threads = g.threads;
   opt.colmap = g.colmap;
   opt.verbose = g.verbose;

@@ -1,6 +1,6 @@
-// scale (and the second half of run): align + segment into WS/aligned, then the furniture scale,
-// its Ceres refinement and the metric model in WS/metric, then WS/report.html. The input is a
-// workspace (its dense cloud, else its sparse points, with its cameras), any COLMAP model, or a
+// align, and scale (the second half of run): align + segment into WS/aligned, then the furniture
+// scale, its Ceres refinement and the metric model in WS/metric, then WS/report.html. The input is
+// a workspace (its dense cloud, else its sparse points, with its cameras), any COLMAP model, or a
 // bare point cloud.
 #include <chrono>
 #include <cstdio>
@@ -54,17 +54,15 @@ ScaleSource LoadSource(const ScaleCommandOptions& o, const Workspace& ws) {
   return src;
 }
 
-}  // namespace
+fs::path WorkspaceRoot(const ScaleCommandOptions& o, const GlobalOptions& g) {
+  if (!g.workspace.empty()) return g.workspace;
+  // --model DIR or --cloud FILE without a workspace: results beside the input.
+  const fs::path in = !o.cloud.empty() ? fs::path(o.cloud) : fs::path(o.model);
+  return in.parent_path() / (in.filename().replace_extension().string() + "_metric");
+}
 
-void RunScaleStages(const ScaleCommandOptions& o, const GlobalOptions& g) {
-  fs::path root = g.workspace;
-  if (root.empty()) {  // --model DIR or --cloud FILE without a workspace: results beside the input
-    const fs::path in = !o.cloud.empty() ? fs::path(o.cloud) : fs::path(o.model);
-    root = in.parent_path() / (in.filename().replace_extension().string() + "_metric");
-  }
-  Workspace ws(root);
-  const ScaleSource src = LoadSource(o, ws);
-
+// align + segment of `src` into WS/aligned, recorded in report.json; prints a line.
+AlignedScene RunAlignStage(const ScaleSource& src, const GlobalOptions& g, Workspace& ws) {
   auto t0 = std::chrono::steady_clock::now();
   AlignOptions align_options;
   align_options.threads = g.threads;
@@ -83,12 +81,37 @@ void RunScaleStages(const ScaleCommandOptions& o, const GlobalOptions& g) {
                            {"confidence", scene.alignment.confidence},
                            {"floor_found", scene.alignment.floor_found ? 1.0 : 0.0}});
   for (const auto& w : scene.alignment.warnings) ws.AddWarning("align: " + w);
+  char floor[96];
+  std::snprintf(floor, sizeof floor, scene.alignment.floor_found ? "found (%.1f %% of the cloud)"
+                                                                 : "not clear (lowest support used, %.1f %% of the cloud)",
+                100 * scene.alignment.floor_share);
   std::printf("align: up from %s (confidence %.2f), floor %s; %zu segments, %zu horizontal -> %s\n",
-              scene.alignment.up_source.c_str(), scene.alignment.confidence,
-              scene.alignment.floor_found ? "found" : "not seen (lowest support used)",
-              scene.segmentation.segments.size(), horizontal, aligned_dir.c_str());
+              scene.alignment.up_source.c_str(), scene.alignment.confidence, floor, scene.segmentation.segments.size(),
+              horizontal, aligned_dir.c_str());
+  return scene;
+}
 
-  t0 = std::chrono::steady_clock::now();
+void CheckSourceOptions(const ScaleCommandOptions& o, const GlobalOptions& g) {
+  if (o.model.empty() && o.cloud.empty() && g.workspace.empty())
+    throw Error(ErrorKind::kUsage, "give --workspace DIR, --model DIR or --cloud FILE");
+  if (!o.cloud.empty() && !fs::is_regular_file(o.cloud)) ThrowBadInput(o.cloud, "", "no such point cloud file");
+  if (!o.model.empty() && !fs::is_directory(o.model)) ThrowBadInput(o.model, "", "no such model folder");
+}
+
+void AddSourceOptions(CLI::App* cmd, ScaleCommandOptions& o) {
+  auto* m = cmd->add_option("--model", o.model, "COLMAP model folder (cameras, images, points3D)");
+  auto* c = cmd->add_option("--cloud", o.cloud, "Point cloud (PLY, PCD, XYZ)");
+  m->excludes(c);
+}
+
+}  // namespace
+
+void RunScaleStages(const ScaleCommandOptions& o, const GlobalOptions& g) {
+  Workspace ws(WorkspaceRoot(o, g));
+  const ScaleSource src = LoadSource(o, ws);
+  const AlignedScene scene = RunAlignStage(src, g, ws);
+
+  const auto t0 = std::chrono::steady_clock::now();
   MetricOptions metric;
   metric.priors = o.priors.empty() ? BundledPriors(o.region) : LoadPriors(o.priors, o.region);
   ScaleInputs inputs;
@@ -103,6 +126,10 @@ void RunScaleStages(const ScaleCommandOptions& o, const GlobalOptions& g) {
                              {"scale_sigma", r.scale_sigma},
                              {"lo95", r.lo95},
                              {"hi95", r.hi95}});
+    for (const auto& w : r.estimate.warnings) {
+      ws.AddWarning("scale: " + w);
+      std::fprintf(stderr, "metricsfm: warning: scale: %s\n", w.c_str());
+    }
     WriteRunReport(ws.root());
     std::printf("scale: %.6g m per model unit, sigma %.2f %%, 95 %% interval [%.6g, %.6g] (%s) -> %s\n",
                 r.input_to_metric.scale, 100.0 * r.estimate.rel_sigma, r.lo95, r.hi95,
@@ -127,17 +154,24 @@ void AddScaleOptions(CLI::App* cmd, ScaleCommandOptions& o) {
 void AddScale(CLI::App& app, GlobalOptions& g) {
   auto* cmd = app.add_subcommand("scale", "Metric scale of a workspace, a COLMAP model or a point cloud");
   auto o = std::make_shared<ScaleCommandOptions>();
-  auto* m = cmd->add_option("--model", o->model, "COLMAP model folder (cameras, images, points3D)");
-  auto* c = cmd->add_option("--cloud", o->cloud, "Point cloud (PLY, PCD, XYZ)");
-  m->excludes(c);
+  AddSourceOptions(cmd, *o);
   AddScaleOptions(cmd, *o);
   cmd->callback([o, &g] {
-    if (o->model.empty() && o->cloud.empty() && g.workspace.empty())
-      throw Error(ErrorKind::kUsage, "give --workspace DIR, --model DIR or --cloud FILE");
-    if (!o->cloud.empty() && !fs::is_regular_file(o->cloud)) ThrowBadInput(o->cloud, "", "no such point cloud file");
-    if (!o->model.empty() && !fs::is_directory(o->model)) ThrowBadInput(o->model, "", "no such model folder");
+    CheckSourceOptions(*o, g);
     if (!o->priors.empty() && !fs::is_regular_file(o->priors)) ThrowBadInput(o->priors, "", "no such priors file");
     RunScaleStages(*o, g);
+  });
+}
+
+void AddAlign(CLI::App& app, GlobalOptions& g) {
+  auto* cmd = app.add_subcommand(
+      "align", "Gravity, floor and plane segments of a workspace, a COLMAP model or a point cloud (WS/aligned)");
+  auto o = std::make_shared<ScaleCommandOptions>();
+  AddSourceOptions(cmd, *o);
+  cmd->callback([o, &g] {
+    CheckSourceOptions(*o, g);
+    Workspace ws(WorkspaceRoot(*o, g));
+    RunAlignStage(LoadSource(*o, ws), g, ws);
   });
 }
 

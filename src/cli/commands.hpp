@@ -28,6 +28,7 @@ void RunScaleStages(const ScaleCommandOptions& options, const GlobalOptions& glo
 void AddRun(CLI::App& app, GlobalOptions& global);
 void AddReconstruct(CLI::App& app, GlobalOptions& global);
 void AddScale(CLI::App& app, GlobalOptions& global);
+void AddAlign(CLI::App& app, GlobalOptions& global);
 void AddEvaluate(CLI::App& app, GlobalOptions& global);
 void AddSynth(CLI::App& app, GlobalOptions& global);
 void AddConvert(CLI::App& app, GlobalOptions& global);

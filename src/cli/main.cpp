@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
 
   cli::AddRun(app, global);
   cli::AddReconstruct(app, global);
+  cli::AddAlign(app, global);
   cli::AddScale(app, global);
   cli::AddEvaluate(app, global);
   cli::AddSynth(app, global);

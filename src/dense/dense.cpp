@@ -132,9 +132,12 @@ DenseSummary ReconstructDense(const DenseOptions& opt, Workspace& ws) {
 
     t0 = std::chrono::steady_clock::now();
     const FusionOptions& fu = opt.fusion;
+    // One fusion thread: with several, the order in which pixels join clusters depends on the
+    // scheduling, so the same depth maps fuse to a slightly different cloud on every run and the
+    // stages after it (floor, segments, scale) cannot be reproduced.
     colmap.Run("stereo_fusion", "stereo_fusion",
                {"--workspace_path", layout.root.string(), "--workspace_format", "COLMAP", "--input_type", "geometric",
-                "--output_path", layout.fused().string(), "--StereoFusion.num_threads", std::to_string(threads),
+                "--output_path", layout.fused().string(), "--StereoFusion.num_threads", "1",
                 "--StereoFusion.min_num_pixels", std::to_string(fu.min_num_pixels),
                 "--StereoFusion.max_reproj_error", Num(fu.max_reproj_error),
                 "--StereoFusion.max_depth_error", Num(fu.max_depth_error),

@@ -118,6 +118,7 @@ MetricResult ScaleAndApply(const ScaleInputs& in, const MetricOptions& opt, cons
 
   ScaleContext ctx;
   ctx.floor_found = scene.alignment.floor_found;
+  ctx.floor_share = scene.alignment.floor_share;
   ctx.ceiling_height = scene.segmentation.ceiling_height.value_or(0.0);
   ctx.camera_heights = CameraHeights(in.model, scene.alignment);
 
@@ -244,7 +245,8 @@ MetricResult ScaleAndApply(const ScaleInputs& in, const MetricOptions& opt, cons
             {"region", opt.priors.region},
             {"priors", opt.priors.file.empty() ? "bundled" : opt.priors.file.string()},
             {"refined", opt.refine},
-            {"floor_rms_m", result.refinement.floor_rms_m}};
+            {"floor_rms_m", result.refinement.floor_rms_m},
+            {"warnings", est.warnings}};
   WriteJson(metric_dir / "transform.json", j);
   progress.Advance();
   progress.Finish();

@@ -24,6 +24,9 @@ constexpr double kGate = 3.0;  // a segment is assigned only within 3 sigma of a
 // A segment smaller than 0.75 x a class's min_size at the candidate scale (occlusion allowed
 // for) is unlikely to be that class: its density is multiplied by 0.02.
 constexpr double kSizeSlack = 0.75;
+// Occlusion only makes a surface smaller; it reads larger than its object only by a rim of edge
+// points, so the largest plausible size gets a slack of its own.
+constexpr double kMaxSizeSlack = 0.9;
 const double kLogSmall = std::log(0.02);
 
 struct Observation {
@@ -49,7 +52,8 @@ struct Component {          // one Gaussian in log height: a class, or one mark 
 double SizeTerm(const Observation& o, const Component& c, double s) {
   if (o.length <= 0) return 0;
   if (o.length * s < kSizeSlack * c.min_length || o.width * s < kSizeSlack * c.min_width) return kLogSmall;
-  if (c.max_length > 0 && (o.length * s > c.max_length / kSizeSlack || o.width * s > c.max_width / kSizeSlack)) return kLogSmall;
+  if (c.max_length > 0 && (o.length * s > c.max_length / kMaxSizeSlack || o.width * s > c.max_width / kMaxSizeSlack))
+    return kLogSmall;
   return 0;
 }
 
@@ -210,7 +214,11 @@ std::string Explain(const Mixture& mix, const std::vector<FurniturePrior>& class
 
 ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const ScaleContext& ctx,
                             const PriorTable& priors, const ScaleOptions& opt) {
-  if (opt.require_floor && !ctx.floor_found)
+  // A floor seen only in parts (a plain floor under a camera looking at desks reconstructs
+  // sparsely) is used when the cameras confirm it below; checked once the scale is known.
+  const bool partial_floor = opt.require_floor && !ctx.floor_found && ctx.floor_share >= opt.min_partial_floor_share &&
+                             ctx.camera_heights.size() >= 3;
+  if (opt.require_floor && !ctx.floor_found && !partial_floor)
     throw Error(ErrorKind::kScaleUndetermined,
                 "scale undetermined: no floor was found, so no heights above the floor can be measured");
 
@@ -329,8 +337,6 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
   (void)doors;
   umin -= 0.3;
   umax += 0.3;
-  const double step = std::max(opt.grid_step, (umax - umin) / 200000.0);
-  const std::size_t n = static_cast<std::size_t>(std::ceil((umax - umin) / step)) + 1;
 
   std::vector<double> heights_cam = ctx.camera_heights;
   double median_camera = 0;
@@ -340,6 +346,21 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
     std::nth_element(heights_cam.begin(), heights_cam.begin() + heights_cam.size() / 2, heights_cam.end());
     median_camera = heights_cam[heights_cam.size() / 2];
   }
+  const std::string partial_seen =
+      "the floor was seen only in parts (" + Fmt(100 * ctx.floor_share, 2) + " % of the cloud)";
+  if (partial_floor) {
+    // Only scales that put the cameras where hand-held cameras are held above a floor.
+    const double lo = median_camera > 0 ? std::log(opt.min_camera_height_m / median_camera) : umax;
+    const double hi = median_camera > 0 ? std::log(opt.max_camera_height_m / median_camera) : umin;
+    umin = std::max(umin, lo);
+    umax = std::min(umax, hi);
+    if (!(umax > umin))
+      throw Error(ErrorKind::kScaleUndetermined,
+                  "scale undetermined: " + partial_seen + " and no furniture scale puts the cameras " +
+                      Fmt(opt.min_camera_height_m) + "-" + Fmt(opt.max_camera_height_m) + " m above it");
+  }
+  const double step = std::max(opt.grid_step, (umax - umin) / 200000.0);
+  const std::size_t n = static_cast<std::size_t>(std::ceil((umax - umin) / step)) + 1;
 
   const double base = mix.BackgroundLogLikelihood();
   std::vector<double> lp(n), room(n);
@@ -372,7 +393,12 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
     for (const auto& o : obs)
       if (shown++ < 8) hs += (hs.empty() ? "" : ", ") + Fmt(o.height);
     throw Error(ErrorKind::kScaleUndetermined,
-                "scale undetermined: no two segment heights fit the furniture priors at one scale (" +
+                "scale undetermined: " +
+                    (partial_floor ? partial_seen + " and, at the scales that put the cameras " +
+                                         Fmt(opt.min_camera_height_m) + "-" + Fmt(opt.max_camera_height_m) +
+                                         " m above it, "
+                                   : std::string()) +
+                    "no two segment heights fit the furniture priors at one scale (" +
                     std::to_string(obs.size()) + " horizontal segments at heights " + hs + " model units)");
   }
 
@@ -426,6 +452,16 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
   }
 
   est.scale = std::exp(best.u);
+  if (partial_floor) {
+    const double cam_m = median_camera * est.scale;
+    const std::string& seen = partial_seen;
+    if (!(cam_m >= opt.min_camera_height_m && cam_m <= opt.max_camera_height_m))
+      throw Error(ErrorKind::kScaleUndetermined,
+                  "scale undetermined: " + seen + " and the cameras at the best scale (" + est.modes[0].explanation +
+                      ") stand " + Fmt(cam_m) + " m above it, not where hand-held cameras are held (" +
+                      Fmt(opt.min_camera_height_m) + "-" + Fmt(opt.max_camera_height_m) + " m)");
+    est.warnings.push_back(seen + "; taken as the floor because the cameras stand " + Fmt(cam_m) + " m above it");
+  }
   est.rel_sigma = best.rel_sigma;
   est.lo95 = std::exp(best.u - 1.959963984540054 * best.rel_sigma);
   est.hi95 = std::exp(best.u + 1.959963984540054 * best.rel_sigma);

@@ -26,6 +26,7 @@ json AlignmentJson(const Alignment& a) {
             {"up", Vec(a.up_input)},
             {"confidence", a.confidence},
             {"floor_found", a.floor_found},
+            {"floor_share", a.floor_share},
             {"up_source", a.up_source},
             {"points", a.points},
             {"nonfinite_points", a.nonfinite_points},
@@ -125,6 +126,7 @@ Alignment ReadAlignmentJson(const fs::path& file) {
   a.up_input = ReadVec(j, "up", file, "");
   a.confidence = Get<double>(j, "confidence", file, "");
   a.floor_found = Get<bool>(j, "floor_found", file, "");
+  if (j.contains("floor_share")) a.floor_share = Get<double>(j, "floor_share", file, "");
   a.up_source = Get<std::string>(j, "up_source", file, "");
   a.points = Get<std::size_t>(j, "points", file, "");
   if (j.contains("nonfinite_points")) a.nonfinite_points = Get<std::size_t>(j, "nonfinite_points", file, "");

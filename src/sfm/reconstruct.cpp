@@ -87,6 +87,41 @@ std::pair<std::size_t, Reconstruction> AdoptModels(const fs::path& tmp, const Wo
   return {models.size(), ReadModel(ws.sparse_model())};
 }
 
+// --camera-model / --camera-params: the same calibration for every camera. Throws kBadInput
+// for an unknown model, a wrong number of parameters or parameters that do not fit the images.
+void ApplyKnownCalibration(const ReconstructOptions& opt, IngestResult& in) {
+  if (opt.camera_model.empty() && opt.camera_params.empty()) return;
+  if (opt.camera_model.empty() || opt.camera_params.empty())
+    ThrowBadInput("--camera-model / --camera-params", "", "give both the model and its parameters, or neither");
+  const auto info = FindCameraModel(opt.camera_model);
+  if (!info) {
+    std::string names;
+    for (const auto& m : CameraModels()) names += (names.empty() ? "" : ", ") + std::string(m.name);
+    ThrowBadInput("--camera-model", "", "unknown camera model '" + opt.camera_model + "' (COLMAP's: " + names + ")");
+  }
+  if (static_cast<int>(opt.camera_params.size()) != info->num_params)
+    ThrowBadInput("--camera-params", "", std::string(info->name) + " takes " + std::to_string(info->num_params) +
+                                             " parameters (" + std::string(info->params) + "), got " +
+                                             std::to_string(opt.camera_params.size()));
+  for (auto& g : in.cameras) {
+    g.camera.model = info->id;
+    g.camera.params = opt.camera_params;
+    const Eigen::Vector2d pp = g.camera.PrincipalPoint();
+    if (!g.camera.ParamsValid() || !(g.camera.MeanFocalLength() > 0) || pp.x() <= 0 || pp.y() <= 0 ||
+        pp.x() >= static_cast<double>(g.camera.width) || pp.y() >= static_cast<double>(g.camera.height))
+      ThrowBadInput("--camera-params", "", "focal length or principal point does not fit the " +
+                                               std::to_string(g.camera.width) + " x " + std::to_string(g.camera.height) +
+                                               " images");
+    g.prior_focal_length = true;
+  }
+}
+
+std::string CalibrationKey(const ReconstructOptions& opt) {
+  std::string s = opt.camera_model;
+  for (double p : opt.camera_params) s += "," + std::to_string(p);
+  return s;
+}
+
 }  // namespace
 
 ReconstructSummary ReconstructSparse(const ReconstructOptions& opt, Workspace& ws) {
@@ -123,7 +158,8 @@ ReconstructSummary ReconstructSparse(const ReconstructOptions& opt, Workspace& w
     }
     t0 = std::chrono::steady_clock::now();
   }
-  const IngestResult in = IngestImages(images_dir, opt.ingest);
+  IngestResult in = IngestImages(images_dir, opt.ingest);
+  ApplyKnownCalibration(opt, in);
   CheckSameScene(ws, in, images_dir, opt.force);
   for (const auto& w : in.warnings) std::fprintf(stderr, "metricsfm: warning: %s\n", w.c_str());
   summary.images = in.images.size();
@@ -147,7 +183,7 @@ ReconstructSummary ReconstructSparse(const ReconstructOptions& opt, Workspace& w
   const FeatureOptions& f = opt.features;
   const std::string fp_features = Fingerprint(fp_ingest + "|sift:" + std::to_string(f.max_features) + "," +
                                               std::to_string(f.max_image_size) + "," + std::to_string(f.root_sift) + "," +
-                                              std::to_string(f.contrast_threshold));
+                                              std::to_string(f.contrast_threshold) + "|camera:" + CalibrationKey(opt));
   if (!ws.StageDone("features", fp_features)) {
     ws.ClearStage("matching");
     ws.ClearStage("mapping");
@@ -232,7 +268,7 @@ ReconstructSummary ReconstructSparse(const ReconstructOptions& opt, Workspace& w
   }
 
   // --- mapping ---
-  const std::string fp_mapping = Fingerprint(fp_matching + "|mapper");
+  const std::string fp_mapping = Fingerprint(fp_matching + "|mapper" + (opt.fix_intrinsics ? "|fixed" : ""));
   Reconstruction model;
   if (!ws.StageDone("mapping", fp_mapping) || !HasModel(ws.sparse_model())) {
     ws.ClearStage("dense");
@@ -249,7 +285,10 @@ ReconstructSummary ReconstructSparse(const ReconstructOptions& opt, Workspace& w
     try {
       colmap.Run("mapping", "mapper",
                  {"--database_path", ws.database().string(), "--image_path", fs::absolute(images_dir).string(),
-                  "--output_path", tmp.string(), "--Mapper.num_threads", std::to_string(threads)},
+                  "--output_path", tmp.string(), "--Mapper.num_threads", std::to_string(threads),
+                  "--Mapper.ba_refine_focal_length", opt.fix_intrinsics ? "0" : "1",
+                  "--Mapper.ba_refine_principal_point", "0",
+                  "--Mapper.ba_refine_extra_params", opt.fix_intrinsics ? "0" : "1"},
                  map_opts);
     } catch (const Error& e) {
       // COLMAP exits with an error when it cannot start a model: that is the input's fault.

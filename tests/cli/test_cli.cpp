@@ -35,7 +35,7 @@ TEST(Cli, Version) {
 }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* cmd : {"run", "reconstruct", "scale", "evaluate", "synth", "convert", "info"}) {
+  for (const char* cmd : {"run", "reconstruct", "align", "scale", "evaluate", "synth", "convert", "info"}) {
     const auto r = RunCli({cmd, "--help"});
     EXPECT_EQ(r.rc, 0) << cmd;
     EXPECT_NE(r.out.find("Usage:"), std::string::npos) << cmd << ": " << r.out;
@@ -43,6 +43,25 @@ TEST(Cli, EverySubcommandHasHelp) {
   const auto top = RunCli({"--help"});
   EXPECT_NE(top.out.find("--workspace"), std::string::npos);
   EXPECT_NE(top.out.find("--threads"), std::string::npos);
+}
+
+TEST(Cli, AlignOnItsOwnWritesTheAlignedFolderOnly) {
+  test::TempDir dir;
+  const std::string scene = (dir / "scene").string(), ws = (dir / "ws").string();
+  ASSERT_EQ(RunCli({"synth", "--out", scene, "--seed", "2", "--images", "2", "--width", "160", "--height", "120",
+                    "--quiet"}).rc, 0);
+  const auto r = RunCli({"align", "--cloud", scene + "/scan.ply", "--workspace", ws, "--quiet"});
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("floor found"), std::string::npos) << r.out;
+  const auto a = nlohmann::json::parse(std::ifstream(dir / "ws" / "aligned" / "alignment.json"));
+  EXPECT_TRUE(a["floor_found"].get<bool>());
+  EXPECT_GT(a["floor_share"].get<double>(), 0.02);
+  const auto s = nlohmann::json::parse(std::ifstream(dir / "ws" / "aligned" / "segments.json"));
+  EXPECT_GT(s["segments"].size(), 5u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "metric")) << "align stops before the scale";
+  // A missing input is bad input (exit code 3), as for scale.
+  EXPECT_EQ(RunCli({"align", "--cloud", (dir / "missing.ply").string(), "--workspace", ws}).rc,
+            ExitCode(ErrorKind::kBadInput));
 }
 
 TEST(Cli, UsageErrorsExitWith2) {
@@ -129,4 +148,53 @@ TEST(Cli, RunThenEvaluateAGeneratedRoom) {
   EXPECT_LT(std::abs(e["scale_error_pct"].get<double>()), 5.0) << eval.out;
   EXPECT_LT(e["gravity_error_deg"].get<double>(), 1.0) << eval.out;
   EXPECT_TRUE(std::filesystem::is_regular_file(dir / "ws" / "eval" / "report.html"));
+}
+
+// Issue #6: a scene without furniture is refused with its own exit code, and the aligned model
+// is still written. The 11 fountain photos, reduced to 768 px so that the whole run takes seconds.
+TEST(Cli, StrechaFountainIsRefusedAndTheAlignedModelWritten) {
+  METRICSFM_REQUIRE_COLMAP();
+  METRICSFM_REQUIRE_SHARED_DATA(strecha, "strecha_fountain_p11");
+  test::TempDir dir;
+  test::PrepareStrechaImages(strecha / "images", dir / "images", 11, 768);
+  const std::string ws = (dir / "ws").string();
+  const auto run = RunCli({"run", "--images", (dir / "images").string(), "--workspace", ws, "--quiet"});
+  EXPECT_EQ(run.rc, 5) << run.out;
+  EXPECT_NE(run.out.find("scale undetermined"), std::string::npos) << run.out;
+  const auto transform = nlohmann::json::parse(std::ifstream(dir / "ws" / "metric" / "transform.json"));
+  EXPECT_EQ(transform["status"], "undetermined");
+  EXPECT_FALSE(transform["reason"].get<std::string>().empty());
+  for (const char* f : {"cameras.bin", "images.bin", "points3D.bin", "fused.ply", "segments.ply"})
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir / "ws" / "metric" / "unscaled" / f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "metric" / "fused.ply")) << "no metric files for a refused scale";
+  const Reconstruction unscaled = ReadModel(dir / "ws" / "metric" / "unscaled");
+  EXPECT_EQ(unscaled.images.size(), 11u);
+}
+
+// Issue #6's real-data figure: the 17 TUM fr3 frames end to end, scored against the motion capture.
+// The plain floor under the desks reconstructs sparsely (about 1 % of the cloud): the scale stage
+// takes it as the floor because the cameras stand 1.66 m above it at the desks' scale. The whole
+// pipeline is deterministic (one fusion thread), so this is one figure, not one draw: +1.91 %.
+TEST(Cli, TumFramesEndToEndWithinThreePercentOfTheMotionCapture) {
+  METRICSFM_REQUIRE_COLMAP();
+  METRICSFM_REQUIRE_SHARED_DATA(tum, "tum_fr3_long_office");
+  test::TempDir dir;
+  const std::string ws = (dir / "ws").string();
+  const auto run = RunCli({"run", "--images", (tum / "rgb").string(), "--workspace", ws, "--quiet"});
+  ASSERT_EQ(run.rc, 0) << run.out;
+  const auto transform = nlohmann::json::parse(std::ifstream(dir / "ws" / "metric" / "transform.json"));
+  ASSERT_EQ(transform["warnings"].size(), 1u) << transform.dump();
+  EXPECT_NE(transform["warnings"][0].get<std::string>().find("seen only in parts"), std::string::npos);
+  const auto eval = RunCli({"evaluate", "--model", ws + "/metric", "--reference-poses",
+                            (tum / "groundtruth.txt").string(), "--out", (dir / "eval").string(), "--quiet"});
+  ASSERT_EQ(eval.rc, 0) << eval.out;
+  const auto e = nlohmann::json::parse(std::ifstream(dir / "eval" / "eval.json"));
+  std::printf("TUM fr3 end to end: scale error %+.2f %%, gravity error %.2f deg, %d poses matched\n",
+              e["scale_error_pct"].get<double>(), e["gravity_error_deg"].get<double>(), e["matched_poses"].get<int>());
+  EXPECT_EQ(e["matched_poses"].get<int>(), 17);
+  EXPECT_LT(std::abs(e["scale_error_pct"].get<double>()), 3.0) << eval.out;
+  // The metric interval holds the motion capture's scale.
+  const double s = transform["scale"].get<double>(), truth = s / (1 + e["scale_error_pct"].get<double>() / 100);
+  EXPECT_LE(transform["scale_interval95"][0].get<double>(), truth);
+  EXPECT_GE(transform["scale_interval95"][1].get<double>(), truth);
 }

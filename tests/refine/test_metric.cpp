@@ -127,7 +127,9 @@ TEST_F(Metric, DrawnHeightsWithDistractorsMatchTheOracle) {
   std::mt19937_64 rng(22);
   std::vector<double> err, oracle;
   int covered = 0, refused = 0;
-  const int seeds = 40;
+  // 100 rooms: the median of 40 moved by 15 % between two draws of the random transforms (1.11x
+  // and 1.29x of the oracle), since the errors near the middle of the sorted list lie far apart.
+  const int seeds = 100;
   for (int seed = 101; seed < 101 + seeds; ++seed) {
     test::TempDir dir;
     SynthConfig cfg;
@@ -146,10 +148,9 @@ TEST_F(Metric, DrawnHeightsWithDistractorsMatchTheOracle) {
   const double med = Median(err), omed = Median(oracle), coverage = static_cast<double>(covered) / seeds;
   std::printf("drawn heights + distractors, %d seeds: median |err| %.3f %%, oracle %.3f %% (ratio %.2f), 95 %% coverage %.2f, refused %d\n",
               seeds, 100 * med, 100 * omed, med / omed, coverage, refused);
-  // The issue asks for <= 1.15 x the oracle. Measured over 40 rooms it is 1.11 for one draw of
-  // the random transforms (bench_scale_synth) and 1.29 for this one (docs/scale.md): not yet
-  // robust, so this guards against regressions at 1.35 and the gap is reported, not hidden.
-  EXPECT_LE(med, 1.35 * omed);
+  // Issue #6: within 1.15 x the oracle. Measured over these 100 rooms: 0.99 x (1.07 x before the
+  // largest-size slack was tightened); bench_scale_synth's draw of the transforms: 0.96 x.
+  EXPECT_LE(med, 1.15 * omed);
   EXPECT_GE(coverage, 0.9);
 }
 

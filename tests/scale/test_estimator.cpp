@@ -110,6 +110,41 @@ TEST(Estimator, RoomPriorsRankModes) {
   EXPECT_GT(std::abs(e.modes[1].scale - e.scale), 0.1 * e.scale);
 }
 
+TEST(Estimator, AFloorSeenInPartsNeedsTheCamerasToConfirmIt) {
+  const PriorTable priors = BundledPriors();
+  const double f = 3.0;  // model units per metre
+  ScaleContext ctx;
+  ctx.floor_found = false;
+  ctx.floor_share = 0.01;
+  ctx.camera_heights = {1.5 * f, 1.6 * f, 1.4 * f, 1.55 * f};
+  const ScaleEstimate e = EstimateScale(Room(f), ctx, priors);
+  EXPECT_NEAR(e.scale * f, 1.0, 0.01);
+  ASSERT_EQ(e.warnings.size(), 1u);
+  EXPECT_NE(e.warnings[0].find("seen only in parts (1 % of the cloud)"), std::string::npos) << e.warnings[0];
+  EXPECT_NE(e.warnings[0].find("cameras stand 1.55 m above it"), std::string::npos) << e.warnings[0];
+  // Found outright: no warning, the same scale.
+  ScaleContext found = ctx;
+  found.floor_found = true;
+  const ScaleEstimate e2 = EstimateScale(Room(f), found, priors);
+  EXPECT_TRUE(e2.warnings.empty());
+  EXPECT_NEAR(e2.scale, e.scale, 1e-9 * e.scale);
+
+  // Cameras 30 cm above the floor at the furniture's scale: not hand-held, so not a floor.
+  ScaleContext low = ctx;
+  low.camera_heights = {0.3 * f, 0.3 * f, 0.3 * f};
+  std::string msg = ErrorMessage([&] { EstimateScale(Room(f), low, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("seen only in parts"), std::string::npos) << msg;
+  // Too little of it, or no cameras to confirm it: no floor.
+  ScaleContext scant = ctx;
+  scant.floor_share = 0.001;
+  msg = ErrorMessage([&] { EstimateScale(Room(f), scant, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("no floor was found"), std::string::npos) << msg;
+  ScaleContext blind = ctx;
+  blind.camera_heights.clear();
+  msg = ErrorMessage([&] { EstimateScale(Room(f), blind, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("no floor was found"), std::string::npos) << msg;
+}
+
 TEST(Estimator, RefusalsNameWhatIsMissing) {
   const PriorTable priors = BundledPriors();
   ScaleContext no_floor;

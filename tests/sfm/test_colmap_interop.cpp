@@ -17,21 +17,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Copies the first `n` images of a real set, reduced to `width` pixels across (no EXIF: the
-// default focal prior of 1.2 x width, which COLMAP refines).
-void PrepareStrechaImages(const fs::path& src, const fs::path& dst, int n, int width) {
-  fs::create_directories(dst);
-  for (int i = 0; i < n; ++i) {
-    char name[16];
-    std::snprintf(name, sizeof name, "%04d.jpg", i);
-    const cv::Mat img = cv::imread((src / name).string());
-    const double scale = static_cast<double>(width) / img.cols;
-    cv::Mat small;
-    cv::resize(img, small, cv::Size(), scale, scale, cv::INTER_AREA);
-    cv::imwrite((dst / (std::string(name, 4) + ".png")).string(), small);
-  }
-}
-
 std::map<std::string, long> AnalyzerCounts(const ColmapRunner& colmap, const fs::path& model, const fs::path& ws) {
   colmap.Run("analyze", "model_analyzer", {"--path", model.string()});
   std::ifstream log(ws / "log" / "analyze.log");
@@ -53,7 +38,8 @@ TEST(ColmapInterop, OurDatabaseIsMatchedAndMappedAndTheModelRoundTrips) {
   // Real photos when ../shared is there, else a generated room: this test must run on any clone.
   std::size_t expected_images = 5;
   if (const auto strecha = test::SharedData("strecha_fountain_p11"); !strecha.empty()) {
-    PrepareStrechaImages(strecha / "images", ws / "images", 5, 768);
+    // Reduced copies carry no EXIF: the default focal prior of 1.2 x width, which COLMAP refines.
+    test::PrepareStrechaImages(strecha / "images", ws / "images", 5, 768);
   } else {
     SynthConfig cfg = SynthPreset("demo");
     cfg.seed = 1;

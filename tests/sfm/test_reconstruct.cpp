@@ -71,6 +71,50 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
   EXPECT_TRUE(HasModel(ws.sparse_model())) << "the earlier result survives the refusal";
 }
 
+TEST(Reconstruct, KnownCalibrationIsUsedAndKeptFixed) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  SynthConfig cfg = SynthPreset("demo");
+  cfg.seed = 3;
+  WriteSynthDataset(cfg, dir / "scene");
+  const Camera truth = GenerateScene(cfg).camera;
+  ReconstructOptions opt;
+  opt.images = dir / "scene" / "images";
+  opt.features.max_features = 3000;
+  Workspace ws(dir / "ws");
+
+  // Bad calibrations are refused before anything is written, each naming the option.
+  opt.camera_model = "PINHOLE";
+  opt.camera_params = {500, 500, 320};
+  EXPECT_NE(test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kBadInput).find("PINHOLE takes 4 parameters"),
+            std::string::npos);
+  opt.camera_model = "PINHOLEX";
+  EXPECT_NE(test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kBadInput).find("unknown camera model"),
+            std::string::npos);
+  opt.camera_model = "PINHOLE";
+  opt.camera_params = {500, 500, 320, 900};
+  EXPECT_NE(test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kBadInput).find("does not fit the 640 x 480"),
+            std::string::npos);
+  opt.camera_model.clear();
+  EXPECT_NE(test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kBadInput).find("give both"), std::string::npos);
+  EXPECT_FALSE(fs::exists(ws.database()));
+
+  // The generator's own camera, fixed: the model keeps it to the last digit and registers all.
+  opt.camera_model = std::string(truth.Info().name);
+  opt.camera_params = truth.params;
+  opt.fix_intrinsics = true;
+  const ReconstructSummary s = ReconstructSparse(opt, ws);
+  EXPECT_EQ(s.registered, 30u);
+  const Reconstruction model = ReadModel(ws.sparse_model());
+  ASSERT_EQ(model.cameras.size(), 1u);
+  const Camera& got = model.cameras.begin()->second;
+  EXPECT_EQ(got.model, truth.model);
+  ASSERT_EQ(got.params.size(), truth.params.size());
+  for (std::size_t i = 0; i < truth.params.size(); ++i) EXPECT_DOUBLE_EQ(got.params[i], truth.params[i]) << i;
+  const std::string log = ReadFileToString(ws.log_dir() / "mapping.log");
+  EXPECT_NE(log.find("--Mapper.ba_refine_focal_length 0"), std::string::npos);
+}
+
 TEST(Reconstruct, TooLittleOverlapIsAReconstructionFailure) {
   METRICSFM_REQUIRE_COLMAP();
   test::TempDir dir;

@@ -27,6 +27,12 @@ struct ReconstructOptions {
   MatchingBackend matching_backend = MatchingBackend::kOurs;
   int sequential_overlap = 10;
   std::size_t exhaustive_limit = 80;  // auto: exhaustive up to this many images, sequential beyond
+  // A known calibration, as COLMAP's ImageReader.camera_model / camera_params: every camera gets
+  // this model (a COLMAP name, e.g. "PINHOLE") and these parameters in COLMAP's order instead of
+  // SIMPLE_RADIAL from EXIF. Empty: estimated by the mapper from the EXIF or default prior.
+  std::string camera_model;
+  std::vector<double> camera_params;
+  bool fix_intrinsics = false;         // the mapper keeps focal length, principal point and distortion
   bool force = false;                  // redo every stage
   int threads = 0;
   std::string colmap;                  // explicit binary, else $METRICSFM_COLMAP, else PATH
