@@ -453,14 +453,14 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
 
   est.scale = std::exp(best.u);
   if (partial_floor) {
+    // The refined mode can drift just outside the window the search was limited to.
     const double cam_m = median_camera * est.scale;
-    const std::string& seen = partial_seen;
     if (!(cam_m >= opt.min_camera_height_m && cam_m <= opt.max_camera_height_m))
       throw Error(ErrorKind::kScaleUndetermined,
-                  "scale undetermined: " + seen + " and the cameras at the best scale (" + est.modes[0].explanation +
+                  "scale undetermined: " + partial_seen + " and the cameras at the best scale (" + est.modes[0].explanation +
                       ") stand " + Fmt(cam_m) + " m above it, not where hand-held cameras are held (" +
                       Fmt(opt.min_camera_height_m) + "-" + Fmt(opt.max_camera_height_m) + " m)");
-    est.warnings.push_back(seen + "; taken as the floor because the cameras stand " + Fmt(cam_m) + " m above it");
+    est.warnings.push_back(partial_seen + "; taken as the floor because the cameras stand " + Fmt(cam_m) + " m above it");
   }
   est.rel_sigma = best.rel_sigma;
   est.lo95 = std::exp(best.u - 1.959963984540054 * best.rel_sigma);
