@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -116,10 +117,15 @@ void ApplyKnownCalibration(const ReconstructOptions& opt, IngestResult& in) {
   }
 }
 
+// Part of the features stage's fingerprint (the cameras go into the database there); empty when
+// no calibration is given, so workspaces made before these options resume as they were.
 std::string CalibrationKey(const ReconstructOptions& opt) {
-  std::string s = opt.camera_model;
-  for (double p : opt.camera_params) s += "," + std::to_string(p);
-  return s;
+  if (opt.camera_model.empty()) return "";
+  std::ostringstream s;
+  s.precision(17);
+  s << "|camera:" << opt.camera_model;
+  for (double p : opt.camera_params) s << "," << p;
+  return s.str();
 }
 
 }  // namespace
@@ -183,7 +189,7 @@ ReconstructSummary ReconstructSparse(const ReconstructOptions& opt, Workspace& w
   const FeatureOptions& f = opt.features;
   const std::string fp_features = Fingerprint(fp_ingest + "|sift:" + std::to_string(f.max_features) + "," +
                                               std::to_string(f.max_image_size) + "," + std::to_string(f.root_sift) + "," +
-                                              std::to_string(f.contrast_threshold) + "|camera:" + CalibrationKey(opt));
+                                              std::to_string(f.contrast_threshold) + CalibrationKey(opt));
   if (!ws.StageDone("features", fp_features)) {
     ws.ClearStage("matching");
     ws.ClearStage("mapping");

@@ -113,6 +113,10 @@ TEST(Reconstruct, KnownCalibrationIsUsedAndKeptFixed) {
   for (std::size_t i = 0; i < truth.params.size(); ++i) EXPECT_DOUBLE_EQ(got.params[i], truth.params[i]) << i;
   const std::string log = ReadFileToString(ws.log_dir() / "mapping.log");
   EXPECT_NE(log.find("--Mapper.ba_refine_focal_length 0"), std::string::npos);
+  // Resume: the same calibration skips every stage; letting the mapper refine it redoes mapping only.
+  EXPECT_TRUE(ReconstructSparse(opt, ws).stages_run.empty());
+  opt.fix_intrinsics = false;
+  EXPECT_EQ(ReconstructSparse(opt, ws).stages_run, (std::vector<std::string>{"mapping"}));
 }
 
 TEST(Reconstruct, TooLittleOverlapIsAReconstructionFailure) {
