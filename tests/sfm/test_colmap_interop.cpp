@@ -2,8 +2,6 @@
 // COLMAP, and the model it writes reads back exactly in both formats.
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <regex>
 
 #include "../test_util.hpp"

@@ -15,18 +15,34 @@
 using namespace metricsfm;
 namespace fs = std::filesystem;
 
-TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
-  METRICSFM_REQUIRE_COLMAP();
-  test::TempDir dir;
+namespace {
+
+// The demo preset, seed 3, written to dir/scene: 30 images once round the room (fewer leave too
+// little overlap between views).
+SynthConfig DemoRoom(const fs::path& dir) {
   SynthConfig cfg = SynthPreset("demo");
   cfg.seed = 3;
-  // The demo preset: 30 images once round the room (fewer leave too little overlap between views).
   WriteSynthDataset(cfg, dir / "scene");
-  std::ofstream(dir / "scene" / "images" / "zz_broken.jpg") << "\xff\xd8 not really";
+  return cfg;
+}
 
+// Options that reconstruct DemoRoom(dir) quickly.
+ReconstructOptions DemoRoomOptions(const fs::path& dir) {
   ReconstructOptions opt;
   opt.images = dir / "scene" / "images";
   opt.features.max_features = 3000;
+  return opt;
+}
+
+}  // namespace
+
+TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  const SynthConfig cfg = DemoRoom(dir.path());
+  std::ofstream(dir / "scene" / "images" / "zz_broken.jpg") << "\xff\xd8 not really";
+
+  ReconstructOptions opt = DemoRoomOptions(dir.path());
   Workspace ws(dir / "ws");
   const ReconstructSummary s = ReconstructSparse(opt, ws);
   EXPECT_EQ(s.images, 30u) << "the corrupt file is skipped";
@@ -74,13 +90,8 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
 TEST(Reconstruct, KnownCalibrationIsUsedAndKeptFixed) {
   METRICSFM_REQUIRE_COLMAP();
   test::TempDir dir;
-  SynthConfig cfg = SynthPreset("demo");
-  cfg.seed = 3;
-  WriteSynthDataset(cfg, dir / "scene");
-  const Camera truth = GenerateScene(cfg).camera;
-  ReconstructOptions opt;
-  opt.images = dir / "scene" / "images";
-  opt.features.max_features = 3000;
+  const Camera truth = GenerateScene(DemoRoom(dir.path())).camera;
+  ReconstructOptions opt = DemoRoomOptions(dir.path());
   Workspace ws(dir / "ws");
 
   // Bad calibrations are refused before anything is written, each naming the option.
