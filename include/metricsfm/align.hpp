@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ struct Alignment {
   double camera_plane_angle_deg = -1;  // angle between the cameras' up and the planes' up (-1: no cameras)
   double min_camera_height = 0, max_camera_height = 0, mean_camera_height = 0;  // aligned frame; 0 without cameras
   std::size_t cameras = 0;             // images whose up axes were used
+  // Up from the images' vertical edges (when images were given; see UpFromVerticalLines):
+  std::size_t vertical_lines = 0;      // inlier segments (0: not used)
+  std::size_t vertical_line_images = 0;
+  double vertical_lines_sigma_deg = -1;   // the fit's standard error (-1: not used)
+  double line_plane_angle_deg = -1;       // between the lines' up and the cameras' and planes' up
   std::vector<std::string> warnings;
 
   Eigen::Vector3d Apply(const Eigen::Vector3d& p) const {
@@ -42,6 +48,37 @@ namespace metricsfm {
 
 struct Reconstruction;
 
+struct VerticalLinesOptions {
+  double min_length_px = 20;      // shorter segments are not direction-precise enough
+  int max_image_size = 1600;      // longer side of the image the segments are detected on
+  double start_window_deg = 5;    // how far from the initial up a vertical edge may point
+  double inlier_deg = 2.0;        // final window: Tukey's biweight scale, about 3x the edges' rms
+  int min_lines = 40;             // fewer inliers: not used
+  int min_images = 3;
+  double min_conditioning = 0.02; // of the information about up's two tilt angles
+  int threads = 0;                // 0: all cores
+};
+
+struct VerticalLines {
+  bool found = false;             // enough vertical edges, well spread; else `reason`
+  std::string reason;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  // model frame; same side as the initial up
+  std::size_t images_read = 0, segments = 0;      // images with segments, segments of at least min_length_px
+  std::size_t lines = 0, images = 0;              // inliers and the images they come from
+  double rms_deg = 0;             // inliers' weighted angular rms
+  double sigma_deg = 0;           // standard error of up (the weaker of its two tilt angles)
+  double conditioning = 0;
+};
+
+// Up as the vertical vanishing direction of the posed images of `model` found under `images`
+// (by the model's image names; images whose size differs from their camera's are skipped):
+// LSD line segments (OpenCV), unprojected through each camera model, and a robust fit of the
+// direction lying in the planes of the vertical ones, started from `initial_up` (within
+// options.start_window_deg). Returns found = false, with the reason, when too few vertical edges
+// support it.
+VerticalLines UpFromVerticalLines(const Reconstruction& model, const std::filesystem::path& images,
+                                  const Eigen::Vector3d& initial_up, const VerticalLinesOptions& options);
+
 struct AlignOptions {
   int threads = 0;  // 0: all cores
   // Added for issue #5 (all scale-free):
@@ -52,6 +89,10 @@ struct AlignOptions {
   int min_region_voxels = 20;
   double horizontal_deg = 10.0;     // final window around up for horizontal / level for vertical planes
   bool manhattan_yaw = true;        // turn about up so that the dominant walls face x and y
+  // The images of the cameras' model: when set, up is taken from their vertical edges where
+  // enough of them agree (UpFromVerticalLines), else from the cameras and planes as before.
+  std::filesystem::path images;
+  VerticalLinesOptions lines;
 };
 
 // Up direction and floor of `cloud` (model units, any scale). With `cameras` (a COLMAP model of

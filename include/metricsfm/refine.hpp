@@ -36,6 +36,10 @@ struct RefineInputs {
   double initial_scale = 1;                    // from the estimator
   double floor_sigma_m = 0.01;                 // floor points' noise (metres)
   double normal_sigma_rad = 0.02;
+  // Keep the alignment's tilt: set when up was measured independently of the cloud (the images'
+  // vertical edges), since the floor's thousands of points would otherwise outweigh it as if
+  // their errors were independent, which in an MVS cloud they are not.
+  bool fix_tilt = false;
 };
 
 struct RefineResult {

@@ -1,4 +1,6 @@
-# Gravity and floor alignment (issue #5), on the plane analysis of the segment stage.
+# Gravity and floor alignment (issue #5), on the plane analysis of the segment stage; the
+# images' vertical edges through OpenCV's line segment detector.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 metricsfm_add_stage(align
-  SOURCES camera_up.cpp align.cpp
-  DEPS metricsfm_segment metricsfm_io)
+  SOURCES camera_up.cpp vertical_lines.cpp align.cpp
+  DEPS metricsfm_segment metricsfm_io opencv_core opencv_imgcodecs opencv_imgproc OpenMP::OpenMP_CXX)

@@ -1,5 +1,6 @@
 // EstimateAlignment: up from the cameras (when known) refined by the planes, or from the planes
-// alone; a Manhattan yaw; the floor as the lowest large horizontal plane below every camera.
+// alone, then from the images' vertical edges when there are images; a Manhattan yaw; the floor
+// as the lowest large horizontal plane below every camera.
 // All thresholds are angles, ratios or multiples of the cloud's own voxel size.
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -258,6 +259,23 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
     al.up_source = "planes";
   }
   u.normalize();
+  // The images' vertical edges, where there are enough of them, measure up more precisely than
+  // the cloud's planes (see vertical_lines.cpp); the planes' up only starts their fit.
+  if (cameras && !opt.images.empty()) {
+    VerticalLinesOptions lo = opt.lines;
+    if (lo.threads <= 0) lo.threads = opt.threads;
+    const VerticalLines vl = UpFromVerticalLines(*cameras, opt.images, u, lo);
+    if (vl.found) {
+      al.line_plane_angle_deg = std::acos(std::clamp(vl.up.dot(u), -1.0, 1.0)) / kDeg;
+      al.vertical_lines = vl.lines;
+      al.vertical_line_images = vl.images;
+      al.vertical_lines_sigma_deg = vl.sigma_deg;
+      u = vl.up.dot(u) < 0 ? Eigen::Vector3d(-vl.up) : vl.up;
+      al.up_source = "cameras+lines";
+    } else {
+      al.warnings.push_back("the images' vertical edges were not used: " + vl.reason);
+    }
+  }
   al.up_input = u;
 
   // Yaw: the dominant wall direction (angles modulo 90 degrees, averaged as 4 theta).

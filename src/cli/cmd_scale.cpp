@@ -29,7 +29,8 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 struct ScaleSource {
   PointCloud cloud;
   std::optional<Reconstruction> model;
-  std::string name;  // for messages
+  std::string name;     // for messages
+  fs::path images;      // the model's images, when known
 };
 
 ScaleSource LoadSource(const ScaleCommandOptions& o, const Workspace& ws) {
@@ -43,6 +44,15 @@ ScaleSource LoadSource(const ScaleCommandOptions& o, const Workspace& ws) {
   if (o.model.empty() && !HasModel(model_dir))
     ThrowBadInput(ws.root().string(), "", "holds no sparse model (sparse/0): run 'metricsfm reconstruct' first, or give --model/--cloud");
   src.model = ReadModel(model_dir);
+  if (o.image_lines) {
+    src.images = !o.images.empty() ? fs::path(o.images) : o.model.empty() ? ws.ImageFolder() : fs::path();
+    if (!src.images.empty() && !fs::is_directory(src.images)) {
+      if (!o.images.empty()) ThrowBadInput(o.images, "", "no such image folder");
+      std::fprintf(stderr, "metricsfm: warning: align: the workspace's image folder %s is gone: up from the cameras and planes only\n",
+                   src.images.c_str());
+      src.images.clear();
+    }
+  }
   const fs::path fused = ws.dense() / "fused.ply";
   if (o.model.empty() && fs::is_regular_file(fused)) {
     src.cloud = ReadPly(fused);
@@ -66,6 +76,7 @@ AlignedScene RunAlignStage(const ScaleSource& src, const GlobalOptions& g, Works
   auto t0 = std::chrono::steady_clock::now();
   AlignOptions align_options;
   align_options.threads = g.threads;
+  align_options.images = src.images;
   SegmentOptions segment_options;
   segment_options.threads = g.threads;
   const AlignedScene scene =
@@ -101,7 +112,9 @@ void CheckSourceOptions(const ScaleCommandOptions& o, const GlobalOptions& g) {
 void AddSourceOptions(CLI::App* cmd, ScaleCommandOptions& o) {
   auto* m = cmd->add_option("--model", o.model, "COLMAP model folder (cameras, images, points3D)");
   auto* c = cmd->add_option("--cloud", o.cloud, "Point cloud (PLY, PCD, XYZ)");
+  auto* i = cmd->add_option("--images", o.images, "The model's image folder: up from the images' vertical edges");
   m->excludes(c);
+  i->excludes(c);
 }
 
 }  // namespace
@@ -146,7 +159,12 @@ void RunScaleStages(const ScaleCommandOptions& o, const GlobalOptions& g) {
   }
 }
 
+void AddAlignOptions(CLI::App* cmd, ScaleCommandOptions& o) {
+  cmd->add_flag("!--no-image-lines", o.image_lines, "Up from the cameras and planes only, not the images' vertical edges");
+}
+
 void AddScaleOptions(CLI::App* cmd, ScaleCommandOptions& o) {
+  AddAlignOptions(cmd, o);
   cmd->add_option("--region", o.region, "Furniture standards region: US, EU, UK, Asia (default: the table's)");
   cmd->add_option("--priors", o.priors, "Furniture priors table (JSON, docs/scale.md) instead of the bundled one");
 }
@@ -168,6 +186,7 @@ void AddAlign(CLI::App& app, GlobalOptions& g) {
       "align", "Gravity, floor and plane segments of a workspace, a COLMAP model or a point cloud (WS/aligned)");
   auto o = std::make_shared<ScaleCommandOptions>();
   AddSourceOptions(cmd, *o);
+  AddAlignOptions(cmd, *o);
   cmd->callback([o, &g] {
     CheckSourceOptions(*o, g);
     Workspace ws(WorkspaceRoot(*o, g));

@@ -18,10 +18,13 @@ struct GlobalOptions {
 // Options of the scale stage, shared by `scale` and `run`.
 struct ScaleCommandOptions {
   std::string model, cloud;  // instead of the workspace's own model and cloud
+  std::string images;        // the model's images (up from their vertical edges); "" = the workspace's
+  bool image_lines = true;   // --no-image-lines: up from the cameras and planes only
   std::string region;        // "" = the priors table's default region
   std::string priors;        // a user's table instead of the bundled one
 };
-void AddScaleOptions(CLI::App* cmd, ScaleCommandOptions& options);
+void AddScaleOptions(CLI::App* cmd, ScaleCommandOptions& options);  // includes AddAlignOptions
+void AddAlignOptions(CLI::App* cmd, ScaleCommandOptions& options);
 // align + segment -> WS/aligned, scale + refine -> WS/metric, WS/report.html; prints a summary.
 void RunScaleStages(const ScaleCommandOptions& options, const GlobalOptions& global);
 

@@ -79,4 +79,14 @@ void Workspace::AddWarning(const std::string& warning) {
   WriteJson(report(), j);
 }
 
+std::filesystem::path Workspace::ImageFolder() const {
+  if (!std::filesystem::exists(ingest_list())) return {};
+  std::ifstream f(ingest_list());
+  try {
+    return nlohmann::json::parse(f).at("folder").get<std::string>();
+  } catch (const nlohmann::json::exception&) {
+    ThrowBadInput(ingest_list().string(), "", "no \"folder\" entry: run the sparse stage again");
+  }
+}
+
 }  // namespace metricsfm

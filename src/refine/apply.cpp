@@ -166,6 +166,7 @@ MetricResult ScaleAndApply(const ScaleInputs& in, const MetricOptions& opt, cons
     if (k++ % stride == 0) ri.floor_points.push_back(scene.cloud.positions[i].cast<double>());
   }
   ri.floor_sigma_m = std::max(0.003, floor_spread * est.scale);
+  ri.fix_tilt = scene.alignment.vertical_lines > 0;
   std::map<int, const ScaleEvidence*> evidence;
   for (const auto& e : est.evidence)
     if (e.weight > 0) evidence[e.segment] = &e;

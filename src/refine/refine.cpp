@@ -104,6 +104,7 @@ RefineResult RefineSimilarity(const RefineInputs& in) {
                                nullptr, log_scale, tilt, tz);
   if (heights == 0) throw Error(ErrorKind::kScaleUndetermined, "scale undetermined: no segment has a furniture prior to refine against");
   if (in.floor_points.empty()) problem.SetParameterBlockConstant(tz);
+  if (in.fix_tilt) problem.SetParameterBlockConstant(tilt);
 
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;

@@ -33,6 +33,11 @@ json AlignmentJson(const Alignment& a) {
             {"cameras", a.cameras},
             {"warnings", a.warnings}};
   if (a.camera_plane_angle_deg >= 0) j["camera_plane_angle_deg"] = a.camera_plane_angle_deg;
+  if (a.vertical_lines > 0)
+    j["vertical_lines"] = {{"lines", a.vertical_lines},
+                           {"images", a.vertical_line_images},
+                           {"sigma_deg", a.vertical_lines_sigma_deg},
+                           {"angle_to_planes_deg", a.line_plane_angle_deg}};
   if (a.cameras > 0)
     j["camera_height"] = {{"min", a.min_camera_height}, {"max", a.max_camera_height}, {"mean", a.mean_camera_height}};
   return j;
@@ -132,6 +137,13 @@ Alignment ReadAlignmentJson(const fs::path& file) {
   if (j.contains("nonfinite_points")) a.nonfinite_points = Get<std::size_t>(j, "nonfinite_points", file, "");
   if (j.contains("cameras")) a.cameras = Get<std::size_t>(j, "cameras", file, "");
   if (j.contains("camera_plane_angle_deg")) a.camera_plane_angle_deg = Get<double>(j, "camera_plane_angle_deg", file, "");
+  if (j.contains("vertical_lines") && j["vertical_lines"].is_object()) {
+    const json& v = j["vertical_lines"];
+    a.vertical_lines = Get<std::size_t>(v, "lines", file, "vertical_lines");
+    a.vertical_line_images = Get<std::size_t>(v, "images", file, "vertical_lines");
+    a.vertical_lines_sigma_deg = Get<double>(v, "sigma_deg", file, "vertical_lines");
+    a.line_plane_angle_deg = Get<double>(v, "angle_to_planes_deg", file, "vertical_lines");
+  }
   if (j.contains("camera_height") && j["camera_height"].is_object()) {
     a.min_camera_height = Get<double>(j["camera_height"], "min", file, "camera_height");
     a.max_camera_height = Get<double>(j["camera_height"], "max", file, "camera_height");

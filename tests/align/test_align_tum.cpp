@@ -82,8 +82,23 @@ TEST(AlignTum, UpAndFloorOfTheSparseModelAgainstMotionCapture) {
               test::AngleDeg(*cam_up, true_up), height, gt_height, 100 * std::abs(height - gt_height) / gt_height,
               a.floor_found, a.confidence);
   // Measured 1.6 degrees (cameras alone 1.9): the 17-frame sparse model holds ~1900 points, few on
-  // planes; below the 0.5 degree target (docs/align_segment.md).
+  // planes (docs/align_segment.md).
   EXPECT_LT(test::AngleDeg(a.up_input, true_up), 2.5);
+  EXPECT_EQ(a.up_source, "cameras+planes");
+
+  // With the frames themselves, up is their vertical edges' vanishing direction: the issue's
+  // 0.5 degree target against the motion capture.
+  AlignOptions with_images;
+  with_images.images = tum / "rgb";
+  const Alignment b = EstimateAlignment(cloud, &model, with_images, "tum sparse");
+  std::printf("TUM with the images' vertical edges: gravity error %.3f deg (%zu edges in %zu images, sigma %.3f deg, "
+              "%.2f deg from the planes' up)\n",
+              test::AngleDeg(b.up_input, true_up), b.vertical_lines, b.vertical_line_images, b.vertical_lines_sigma_deg,
+              b.line_plane_angle_deg);
+  EXPECT_EQ(b.up_source, "cameras+lines");
+  EXPECT_LT(test::AngleDeg(b.up_input, true_up), 0.5);
+  EXPECT_GE(b.vertical_lines, 200u);
+  EXPECT_EQ(b.vertical_line_images, 17u);
   // The sparse model barely sees the floor: the lowest horizontal support is then a desk, and
   // that must be flagged, with a low confidence, rather than passed off as the floor.
   if (a.floor_found) {

@@ -193,6 +193,18 @@ TEST(Cli, TumFramesEndToEndWithinThreePercentOfTheMotionCapture) {
               e["scale_error_pct"].get<double>(), e["gravity_error_deg"].get<double>(), e["matched_poses"].get<int>());
   EXPECT_EQ(e["matched_poses"].get<int>(), 17);
   EXPECT_LT(std::abs(e["scale_error_pct"].get<double>()), 3.0) << eval.out;
+  // Up from the frames' vertical edges, kept by the refinement (issue #5's 0.5 degrees).
+  EXPECT_LT(e["gravity_error_deg"].get<double>(), 0.5) << eval.out;
+  const auto alignment = nlohmann::json::parse(std::ifstream(dir / "ws" / "aligned" / "alignment.json"));
+  EXPECT_EQ(alignment["up_source"], "cameras+lines");
+  EXPECT_GE(alignment["vertical_lines"]["lines"].get<int>(), 200);
+  // Without the images' edges up comes from the cameras and planes; a named folder must exist.
+  const auto planes = RunCli({"align", "--workspace", ws, "--no-image-lines", "--quiet"});
+  ASSERT_EQ(planes.rc, 0) << planes.out;
+  EXPECT_NE(planes.out.find("up from cameras+planes"), std::string::npos) << planes.out;
+  const auto missing = RunCli({"align", "--workspace", ws, "--images", (dir / "no-such-folder").string(), "--quiet"});
+  EXPECT_EQ(missing.rc, ExitCode(ErrorKind::kBadInput));
+  EXPECT_NE(missing.out.find("no such image folder"), std::string::npos) << missing.out;
   // The metric interval holds the motion capture's scale.
   const double s = transform["scale"].get<double>(), truth = s / (1 + e["scale_error_pct"].get<double>() / 100);
   EXPECT_LE(transform["scale_interval95"][0].get<double>(), truth);

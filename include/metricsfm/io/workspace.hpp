@@ -22,6 +22,9 @@ class Workspace {
   std::filesystem::path frames() const { return root_ / "frames"; }
   std::filesystem::path report() const { return root_ / "report.json"; }
   std::filesystem::path ingest_list() const { return root_ / "ingest.json"; }
+  // The image folder the sparse stage read (ingest.json "folder": the user's folder, or WS/frames
+  // for a video); empty when there is no ingest list. Throws kBadInput for an unreadable list.
+  std::filesystem::path ImageFolder() const;
 
   // Resume: a stage is done when WS/state/<stage>.json holds the same fingerprint (a digest of
   // its inputs and options). A stage that reruns clears its own and every later stage's mark.
