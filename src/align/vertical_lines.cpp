@@ -81,7 +81,7 @@ Eigen::Vector3d FitWithin(const std::vector<Segment>& segs, const Eigen::Vector3
 }  // namespace
 
 VerticalLines UpFromVerticalLines(const Reconstruction& model, const std::filesystem::path& images,
-                                                 const Eigen::Vector3d& initial_up, const VerticalLinesOptions& o) {
+                                  const Eigen::Vector3d& initial_up, const VerticalLinesOptions& o) {
   std::vector<const Image*> list;
   for (const auto& [id, im] : model.images)
     if (model.cameras.count(im.camera_id)) list.push_back(&im);
@@ -93,14 +93,19 @@ VerticalLines UpFromVerticalLines(const Reconstruction& model, const std::filesy
     const Image& im = *list[i];
     const Camera& cam = model.cameras.at(im.camera_id);
     // Raw pixels, as COLMAP and our features read them (no EXIF rotation).
+    // An unreadable or corrupt image only loses its edges (nothing may leave the parallel loop).
     const std::filesystem::path file = images / im.name;
-    std::error_code ec;
-    const cv::Mat gray = std::filesystem::is_regular_file(file, ec)
-                             ? cv::imread(file.string(), cv::IMREAD_GRAYSCALE | cv::IMREAD_IGNORE_ORIENTATION)
-                             : cv::Mat();
-    if (!gray.empty() && static_cast<std::uint64_t>(gray.cols) == cam.width &&
-        static_cast<std::uint64_t>(gray.rows) == cam.height)
-      per_image[i] = ImageSegments(gray, cam, im, o, i);
+    try {
+      std::error_code ec;
+      const cv::Mat gray = std::filesystem::is_regular_file(file, ec)
+                               ? cv::imread(file.string(), cv::IMREAD_GRAYSCALE | cv::IMREAD_IGNORE_ORIENTATION)
+                               : cv::Mat();
+      if (!gray.empty() && static_cast<std::uint64_t>(gray.cols) == cam.width &&
+          static_cast<std::uint64_t>(gray.rows) == cam.height)
+        per_image[i] = ImageSegments(gray, cam, im, o, i);
+    } catch (const std::exception&) {
+      per_image[i].clear();
+    }
 #pragma omp critical
     progress.Advance();
   }

@@ -1,8 +1,6 @@
 // The dense stage controller: undistort, depth maps (ours or COLMAP's), fuse; resumable, and
 // built beside WS/dense so that a failure leaves an earlier result as it was.
 #include <chrono>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
@@ -24,17 +22,9 @@ double Since(std::chrono::steady_clock::time_point t0) {
 
 // The image folder the sparse stage used (WS/ingest.json "folder"; WS/frames for a video).
 fs::path ImageFolder(const DenseOptions& opt, const Workspace& ws) {
-  fs::path folder = opt.images;
-  if (folder.empty()) {
-    if (!fs::exists(ws.ingest_list()))
-      ThrowBadInput(ws.ingest_list().string(), "", "missing: run the sparse stage first or name the image folder");
-    std::ifstream f(ws.ingest_list());
-    try {
-      folder = nlohmann::json::parse(f).at("folder").get<std::string>();
-    } catch (const nlohmann::json::exception&) {
-      ThrowBadInput(ws.ingest_list().string(), "", "no \"folder\" entry: run the sparse stage again");
-    }
-  }
+  fs::path folder = opt.images.empty() ? ws.ImageFolder() : opt.images;
+  if (folder.empty())
+    ThrowBadInput(ws.ingest_list().string(), "", "missing: run the sparse stage first or name the image folder");
   if (!fs::is_directory(folder)) ThrowBadInput(folder.string(), "", "image folder of the sparse model not found");
   return fs::absolute(folder);
 }

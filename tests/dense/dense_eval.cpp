@@ -53,7 +53,9 @@ std::string DenseScore::Text() const {
     << "% completeness_5cm=" << 100 * completeness_5cm << "% (of " << scan_visible
      << " visible scan points; floor " << 100 * completeness_floor << "% walls " << 100 * completeness_walls
     << "% ceiling " << 100 * completeness_ceiling << "% furniture " << 100 * completeness_furniture
-    << "%) median_error=" << 100 * median_error_m << "cm fit_rms=" << 100 * fit_rms_m << "cm";
+    << "%) within_2cm by surface (floor " << 100 * within_2cm_floor << "% walls " << 100 * within_2cm_walls
+    << "% furniture " << 100 * within_2cm_furniture << "%, walls hold " << 100 * walls_share
+    << "% of the points) median_error=" << 100 * median_error_m << "cm fit_rms=" << 100 * fit_rms_m << "cm";
   return s.str();
 }
 
@@ -92,8 +94,17 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
   float spacing = 0.02f;
   std::vector<double> errors(pts.size());
   std::size_t in2 = 0, in5 = 0;
+  // The kind of surface a scan point lies on: floor, wall, ceiling (by normal) or furniture.
+  const ScalarField* object = scan.FindField("object");
+  auto kind_of = [&](std::size_t k) {
+    if (object && object->values[k] >= 0) return 3;
+    const float nz = scan.has_normals() ? scan.normals[k].z() : 0.0f;
+    return nz > 0.9f ? 0 : nz < -0.9f ? 2 : 1;
+  };
+  std::size_t kind_fused[4] = {0, 0, 0, 0}, kind_in2[4] = {0, 0, 0, 0};
   for (std::size_t i = 0; i < pts.size(); ++i) {
     float best = 1e9f;
+    std::int64_t nearest = -1;
     scan_grid.Near(pts[i], [&](std::uint32_t k, const Eigen::Vector3f& q) {
       const Eigen::Vector3f d = pts[i] - q;
       float dist = d.norm();
@@ -103,12 +114,22 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
         const float lateral = std::sqrt(std::max(0.0f, d.squaredNorm() - normal_part * normal_part));
         if (lateral <= spacing) dist = normal_part;
       }
-      best = std::min(best, dist);
+      if (dist < best) best = dist, nearest = k;
     });
     errors[i] = best;
     in2 += best <= 0.02f;
     in5 += best <= 0.05f;
+    if (nearest >= 0) {
+      const int kind = kind_of(std::size_t(nearest));
+      ++kind_fused[kind];
+      kind_in2[kind] += best <= 0.02f;
+    }
   }
+  double* acc[4] = {&score.within_2cm_floor, &score.within_2cm_walls, &score.within_2cm_ceiling,
+                    &score.within_2cm_furniture};
+  for (int i = 0; i < 4; ++i)
+    if (kind_fused[i]) *acc[i] = double(kind_in2[i]) / double(kind_fused[i]);
+  score.walls_share = double(kind_fused[1]) / double(pts.size());
   score.within_2cm = double(in2) / double(pts.size());
   score.within_5cm = double(in5) / double(pts.size());
   std::nth_element(errors.begin(), errors.begin() + long(errors.size() / 2), errors.end());
@@ -120,7 +141,6 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
   const Grid fused_grid(pts, kCell);
   std::size_t visible = 0, covered = 0;
   std::size_t kind_visible[4] = {0, 0, 0, 0}, kind_covered[4] = {0, 0, 0, 0};
-  const ScalarField* object = scan.FindField("object");
   for (std::size_t k = 0; k < scan.size(); ++k) {
     const Eigen::Vector3d p = scan.positions[k].cast<double>();
     int views = 0;
@@ -136,11 +156,7 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
     }
     if (views < min_views) continue;
     ++visible;
-    int kind = 3;  // furniture
-    if (!object || object->values[k] < 0) {
-      const float nz = scan.has_normals() ? scan.normals[k].z() : 0.0f;
-      kind = nz > 0.9f ? 0 : nz < -0.9f ? 2 : 1;
-    }
+    const int kind = kind_of(k);
     ++kind_visible[kind];
     bool near = false;
     const Eigen::Vector3f q = scan.positions[k];

@@ -20,6 +20,9 @@ struct DenseScore {
   double median_error_m = 0;
   // Completeness by kind of surface: floor, walls, ceiling, furniture (-1 where none visible).
   double completeness_floor = -1, completeness_walls = -1, completeness_ceiling = -1, completeness_furniture = -1;
+  // Within 2 cm by the kind of the nearest true surface, and the share of fused points on walls.
+  double within_2cm_floor = -1, within_2cm_walls = -1, within_2cm_ceiling = -1, within_2cm_furniture = -1;
+  double walls_share = 0;
   double fit_rms_m = 0, fit_scale = 0;    // camera-centre similarity
   std::string Text() const;
 };

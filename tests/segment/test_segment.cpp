@@ -182,6 +182,21 @@ TEST_F(SegmentTest, AlignedOutputsRoundTrip) {
   EXPECT_EQ(a.up_source, "cameras+planes");
   EXPECT_EQ(a.points, room.cloud.size());
   EXPECT_TRUE(a.floor_found);
+  EXPECT_EQ(a.vertical_lines, 0u) << "no images: no vertical_lines entry";
+  // The image-edge figures survive the file too.
+  Alignment with_lines = scene.alignment;
+  with_lines.up_source = "cameras+lines";
+  with_lines.vertical_lines = 321;
+  with_lines.vertical_line_images = 17;
+  with_lines.vertical_lines_sigma_deg = 0.05;
+  with_lines.line_plane_angle_deg = 1.4;
+  WriteAlignedOutputs(dir / "lines", with_lines, scene.cloud, scene.segmentation);
+  const Alignment b = ReadAlignmentJson(dir / "lines" / "alignment.json");
+  EXPECT_EQ(b.up_source, "cameras+lines");
+  EXPECT_EQ(b.vertical_lines, 321u);
+  EXPECT_EQ(b.vertical_line_images, 17u);
+  EXPECT_DOUBLE_EQ(b.vertical_lines_sigma_deg, 0.05);
+  EXPECT_DOUBLE_EQ(b.line_plane_angle_deg, 1.4);
 
   const auto segs = ReadSegmentsJson(dir / "aligned" / "segments.json");
   ASSERT_EQ(segs.size(), scene.segmentation.segments.size());
