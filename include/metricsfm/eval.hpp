@@ -88,6 +88,12 @@ struct EvalResult {
   std::size_t matched_poses = 0;
   double pose_rms_m = std::numeric_limits<double>::quiet_NaN();  // camera centres after the similarity
   double gravity_error_deg = std::numeric_limits<double>::quiet_NaN();
+  // Gravity from the matched cameras' orientations alone (the rotation mean of reference x
+  // model^T): free of the tilt a camera path at one height leaves to a centre fit, and of the
+  // pull of the cloud's own planes on an ICP registration. Its spread says how well the
+  // orientations agree (hand-eye offsets, drift).
+  double gravity_error_orientations_deg = std::numeric_limits<double>::quiet_NaN();
+  double orientation_rms_deg = std::numeric_limits<double>::quiet_NaN();
   double floor_offset_m = std::numeric_limits<double>::quiet_NaN();  // true floor height in the model frame
   double reference_unit_scale = 1;
   bool has_cloud = false;  // distances were measured
@@ -144,11 +150,22 @@ std::vector<ReferencePose> ReadReferencePoses(const std::filesystem::path& path)
 struct PoseMatch {
   std::string name;
   Eigen::Vector3d model = Eigen::Vector3d::Zero(), reference = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d reference_R_cam_to_world = Eigen::Matrix3d::Identity();  // interpolated (slerp) like the centre
 };
 std::vector<PoseMatch> MatchPoses(const std::vector<std::pair<std::string, Eigen::Vector3d>>& model_centres,
                                   const std::vector<ReferencePose>& reference, double max_timestamp_gap_s);
 
 // Camera-centre fits use FitSimilarity (metricsfm/similarity.hpp).
+
+// The rotation from model to reference that best maps the model's camera orientations onto the
+// reference's (chordal mean of R_ref_cam_to_world * R_model_world_to_cam over the pairs), and the
+// rms angle of the pairs about it in degrees. Needs at least one pair.
+struct OrientationFit {
+  Eigen::Matrix3d model_to_reference = Eigen::Matrix3d::Identity();
+  double rms_deg = 0;
+};
+OrientationFit FitOrientations(const std::vector<Eigen::Matrix3d>& model_world_to_cam,
+                               const std::vector<Eigen::Matrix3d>& reference_cam_to_world);
 
 // Distance from every query to its nearest point of `target`, by a k-d tree (our own, exact), on
 // `threads` threads (0: all cores).

@@ -32,6 +32,8 @@ void PrintResult(const EvalResult& r, const fs::path& out) {
   if (!std::isnan(r.scale_error_pct))
     std::printf("; scale error %+.2f %% (from %s)", r.scale_error_pct, r.scale_error_source.c_str());
   if (!std::isnan(r.gravity_error_deg)) std::printf("; gravity error %.2f deg", r.gravity_error_deg);
+  if (!std::isnan(r.gravity_error_orientations_deg))
+    std::printf(" (%.2f deg from the camera orientations)", r.gravity_error_orientations_deg);
   std::printf("\n");
   if (r.has_cloud) {
     std::printf("evaluate: model->reference median %.3f m, p95 %.3f m; reference->model median %.3f m, p95 %.3f m\n",

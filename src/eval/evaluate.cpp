@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -122,6 +123,7 @@ struct ModelInput {
   fs::path cloud_path, model_dir, metric_dir;
   PointCloud cloud;
   std::vector<std::pair<std::string, Eigen::Vector3d>> centres;
+  std::map<std::string, Eigen::Matrix3d> world_to_cam;  // by image name
 };
 
 ModelInput LoadModel(const EvalOptions& o) {
@@ -139,7 +141,10 @@ ModelInput LoadModel(const EvalOptions& o) {
                   "no metric model to evaluate: neither fused.ply nor a COLMAP model (run 'metricsfm scale' first, or give --model/--cloud)");
   if (!m.model_dir.empty()) {
     const Reconstruction rec = ReadModel(m.model_dir);
-    for (const auto& [id, im] : rec.images) m.centres.emplace_back(im.name, im.ProjectionCenter());
+    for (const auto& [id, im] : rec.images) {
+      m.centres.emplace_back(im.name, im.ProjectionCenter());
+      m.world_to_cam[im.name] = im.RotationWorldToCamera();
+    }
     if (m.cloud_path.empty()) {
       for (const auto& [id, p] : rec.points3D) {
         m.cloud.positions.push_back(p.xyz.cast<float>());
@@ -321,6 +326,15 @@ EvalResult Evaluate(const EvalOptions& o) {
       res.scale_error_source = "poses";
       res.model_to_reference = pose_rigid.Matrix();
       res.alignment = "poses";
+      std::vector<Eigen::Matrix3d> model_r, reference_r;
+      for (const auto& mt : matches) {
+        model_r.push_back(m.world_to_cam.at(mt.name));
+        reference_r.push_back(mt.reference_R_cam_to_world);
+      }
+      const OrientationFit of = FitOrientations(model_r, reference_r);
+      res.gravity_error_orientations_deg =
+          std::acos(std::clamp(o.reference_up.normalized().dot(of.model_to_reference * Eigen::Vector3d::UnitZ()), -1.0, 1.0)) * 180.0 / M_PI;
+      res.orientation_rms_deg = of.rms_deg;
     }
   }
   progress.Advance();
@@ -487,6 +501,8 @@ EvalResult Evaluate(const EvalOptions& o) {
   j["matched_poses"] = res.matched_poses;
   j["pose_rms_m"] = JsonNumber(res.pose_rms_m);
   j["gravity_error_deg"] = JsonNumber(res.gravity_error_deg);
+  j["gravity_error_orientations_deg"] = JsonNumber(res.gravity_error_orientations_deg);
+  j["orientation_rms_deg"] = JsonNumber(res.orientation_rms_deg);
   j["floor_offset_m"] = JsonNumber(res.floor_offset_m);
   j["icp_rms_m"] = JsonNumber(res.icp_rms_m);
   j["model_to_reference"] = MatrixJson(res.model_to_reference);
@@ -527,6 +543,8 @@ EvalResult Evaluate(const EvalOptions& o) {
     std::vector<std::pair<std::string, double>> figures{{"seconds", res.seconds}};
     if (std::isfinite(res.scale_error_pct)) figures.emplace_back("scale_error_pct", res.scale_error_pct);
     if (std::isfinite(res.gravity_error_deg)) figures.emplace_back("gravity_error_deg", res.gravity_error_deg);
+    if (std::isfinite(res.gravity_error_orientations_deg))
+      figures.emplace_back("gravity_error_orientations_deg", res.gravity_error_orientations_deg);
     if (res.has_cloud) figures.emplace_back("median_distance_m", res.dist_model_to_reference.median);
     ws.RecordStage("evaluate", figures);
   }

@@ -166,22 +166,23 @@ std::vector<PoseMatch> MatchPoses(const std::vector<std::pair<std::string, Eigen
     else if (auto it2 = by_file.find(FileName(name)); it2 != by_file.end()) ref = it2->second;
     else if (auto it3 = by_stem.find(Stem(name)); it3 != by_stem.end()) ref = it3->second;
     if (ref) {
-      matches.push_back({name, centre, ref->center});
+      matches.push_back({name, centre, ref->center, ref->R_cam_to_world});
       continue;
     }
     const double t = TimestampOf(name);
     if (!std::isfinite(t) || timed.empty()) continue;
     auto it = std::lower_bound(timed.begin(), timed.end(), t, [](const ReferencePose* p, double x) { return p->timestamp < x; });
     if (it == timed.end()) {
-      if (t - timed.back()->timestamp <= max_gap) matches.push_back({name, centre, timed.back()->center});
+      if (t - timed.back()->timestamp <= max_gap) matches.push_back({name, centre, timed.back()->center, timed.back()->R_cam_to_world});
     } else if (it == timed.begin()) {
-      if ((*it)->timestamp - t <= max_gap) matches.push_back({name, centre, (*it)->center});
+      if ((*it)->timestamp - t <= max_gap) matches.push_back({name, centre, (*it)->center, (*it)->R_cam_to_world});
     } else {
       const ReferencePose* a = *(it - 1);
       const ReferencePose* b = *it;
       if (b->timestamp - a->timestamp > 2 * max_gap) continue;  // a hole in the trajectory
       const double w = (t - a->timestamp) / std::max(1e-12, b->timestamp - a->timestamp);
-      matches.push_back({name, centre, (1 - w) * a->center + w * b->center});
+      const Eigen::Quaterniond q = Eigen::Quaterniond(a->R_cam_to_world).slerp(w, Eigen::Quaterniond(b->R_cam_to_world));
+      matches.push_back({name, centre, (1 - w) * a->center + w * b->center, q.toRotationMatrix()});
     }
   }
   return matches;
@@ -237,6 +238,26 @@ Eigen::Matrix4d ReadRigidTransform(const fs::path& path) {
       M.row(3).head<3>().norm() > 1e-9 || std::abs(M(3, 3) - 1) > 1e-9)
     ThrowBadInput(path.string(), "", "not a rigid motion (scale " + std::to_string(s) + "): evaluate never rescales the model");
   return M;
+}
+
+OrientationFit FitOrientations(const std::vector<Eigen::Matrix3d>& model_world_to_cam,
+                               const std::vector<Eigen::Matrix3d>& reference_cam_to_world) {
+  if (model_world_to_cam.empty() || model_world_to_cam.size() != reference_cam_to_world.size())
+    throw Error(ErrorKind::kInternal, "FitOrientations needs pairs of rotations");
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < model_world_to_cam.size(); ++i) sum += reference_cam_to_world[i] * model_world_to_cam[i];
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
+  OrientationFit fit;
+  fit.model_to_reference = svd.matrixU() * D * svd.matrixV().transpose();
+  double sq = 0;
+  for (std::size_t i = 0; i < model_world_to_cam.size(); ++i) {
+    const Eigen::AngleAxisd e(fit.model_to_reference.transpose() * reference_cam_to_world[i] * model_world_to_cam[i]);
+    sq += e.angle() * e.angle();
+  }
+  fit.rms_deg = std::sqrt(sq / static_cast<double>(model_world_to_cam.size())) * 180.0 / M_PI;
+  return fit;
 }
 
 }  // namespace metricsfm

@@ -213,7 +213,9 @@ TEST_F(EvalDistances, KdTreeEqualsBruteForce) {
 
 TEST_F(EvalPoses, TumTimestampsInterpolateAndStrechaCameras) {
   TempDir tmp;
-  WriteText(tmp / "gt.txt", "# time x y z qx qy qz qw\n10.0 0 0 0 0 0 0 1\n10.5 1 2 0 0 0 0 1\n11.0 2 2 2 0 0 0 1\n");
+  // The camera turns 90 degrees about z between 10.0 and 10.5.
+  WriteText(tmp / "gt.txt",
+            "# time x y z qx qy qz qw\n10.0 0 0 0 0 0 0 1\n10.5 1 2 0 0 0 0.70710678 0.70710678\n11.0 2 2 2 0 0 0.70710678 0.70710678\n");
   const auto poses = ReadReferencePoses(tmp / "gt.txt");
   ASSERT_EQ(poses.size(), 3u);
   const auto m = MatchPoses({{"10.25.png", {0, 0, 0}}, {"rgb/10.900000.png", {0, 0, 0}}, {"9.5.png", {0, 0, 0}}, {"9.95.png", {0, 0, 0}},
@@ -221,6 +223,8 @@ TEST_F(EvalPoses, TumTimestampsInterpolateAndStrechaCameras) {
                             poses, 0.3);
   ASSERT_EQ(m.size(), 3u);  // 9.5 is too far before the trajectory, other.png has no time
   EXPECT_NEAR((m[0].reference - Eigen::Vector3d(0.5, 1, 0)).norm(), 0, 1e-9);
+  // Orientations interpolate too (slerp): half way, 45 degrees.
+  EXPECT_LT((m[0].reference_R_cam_to_world - Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix()).norm(), 1e-6);
   EXPECT_NEAR((m[1].reference - Eigen::Vector3d(1.8, 2, 1.6)).norm(), 0, 1e-9);
   EXPECT_NEAR(m[2].reference.norm(), 0, 1e-9);
 
@@ -230,6 +234,24 @@ TEST_F(EvalPoses, TumTimestampsInterpolateAndStrechaCameras) {
   EXPECT_EQ(cams[0].name, "0000.jpg");
   EXPECT_NEAR((cams[0].center - Eigen::Vector3d(-7.28137, -7.57667, 0.204446)).norm(), 0, 1e-9);
   EXPECT_NEAR((cams[0].R_cam_to_world.transpose() * cams[0].R_cam_to_world - Eigen::Matrix3d::Identity()).norm(), 0, 1e-4);
+}
+
+TEST_F(EvalPoses, OrientationFitRecoversTheRotationAndItsSpread) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 0.5 * M_PI / 180);  // 0.5 degrees per axis
+  const Eigen::Matrix3d truth = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  std::vector<Eigen::Matrix3d> model, reference;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Matrix3d c2w = Eigen::AngleAxisd(0.03 * i, Eigen::Vector3d(std::sin(i), 1, std::cos(i)).normalized()).toRotationMatrix();
+    const Eigen::Vector3d e(noise(rng), noise(rng), noise(rng));
+    model.push_back(c2w.transpose());
+    reference.push_back(Eigen::AngleAxisd(e.norm(), e.normalized()).toRotationMatrix() * truth * c2w);
+  }
+  const OrientationFit fit = FitOrientations(model, reference);
+  EXPECT_LT(RotationAngleDeg(fit.model_to_reference.transpose() * truth), 0.1);
+  // Three axes of 0.5 degrees each: an rms angle of 0.5 * sqrt(3) = 0.87 degrees.
+  EXPECT_NEAR(fit.rms_deg, 0.87, 0.1);
+  EXPECT_THROW(FitOrientations({}, {}), Error);
 }
 
 TEST_F(EvalPoses, TumFramesMatchTheirTrajectory) {
@@ -307,13 +329,18 @@ TEST_F(EvalSynthetic, ScaleErrorMatchesTruthCameras) {
   // The model was rotated by Rm, so its z is not up: the gravity error is Rm's tilt.
   const double tilt = std::acos((Rm.transpose() * Eigen::Vector3d::UnitZ()).z()) * 180 / M_PI;
   EXPECT_NEAR(r.gravity_error_deg, tilt, 0.2);
+  // The cameras' orientations are exact here (only the centres are noisy): the same tilt to
+  // rounding, and no spread.
+  EXPECT_NEAR(r.gravity_error_orientations_deg, tilt, 1e-6);
+  EXPECT_LT(r.orientation_rms_deg, 1e-6);
   // Scored without rescaling: a 3 % larger model is visibly off at the walls.
   EXPECT_GT(r.dist_model_to_reference.p95, 0.02);
   ASSERT_EQ(r.scores.size(), 6u);
   EXPECT_LE(r.scores[0].f1, r.scores[5].f1);
   EXPECT_GT(r.scores[5].f1, 0.9);
   const nlohmann::json j = nlohmann::json::parse(ReadFileToString(tmp / "eval" / "eval.json"));
-  for (const char* key : {"scale_error_pct", "gravity_error_deg", "distances", "scores", "floor_offset_m", "heights"})
+  for (const char* key : {"scale_error_pct", "gravity_error_deg", "gravity_error_orientations_deg", "orientation_rms_deg",
+                          "distances", "scores", "floor_offset_m", "heights"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_NEAR(j["scale_error_pct"].get<double>(), r.scale_error_pct, 1e-9);
   const PointCloud d = ReadPly(tmp / "eval" / "distances.ply");
