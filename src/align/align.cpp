@@ -270,7 +270,7 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
       al.vertical_lines = vl.lines;
       al.vertical_line_images = vl.images;
       al.vertical_lines_sigma_deg = vl.sigma_deg;
-      u = vl.up.dot(u) < 0 ? Eigen::Vector3d(-vl.up) : vl.up;
+      u = vl.up;  // on the side of the initial up
       al.up_source = "cameras+lines";
     } else {
       al.warnings.push_back("the images' vertical edges were not used: " + vl.reason);

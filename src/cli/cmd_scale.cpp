@@ -109,6 +109,10 @@ void CheckSourceOptions(const ScaleCommandOptions& o, const GlobalOptions& g) {
   if (!o.model.empty() && !fs::is_directory(o.model)) ThrowBadInput(o.model, "", "no such model folder");
 }
 
+void AddAlignOptions(CLI::App* cmd, ScaleCommandOptions& o) {
+  cmd->add_flag("!--no-image-lines", o.image_lines, "Up from the cameras and planes only, not the images' vertical edges");
+}
+
 void AddSourceOptions(CLI::App* cmd, ScaleCommandOptions& o) {
   auto* m = cmd->add_option("--model", o.model, "COLMAP model folder (cameras, images, points3D)");
   auto* c = cmd->add_option("--cloud", o.cloud, "Point cloud (PLY, PCD, XYZ)");
@@ -157,10 +161,6 @@ void RunScaleStages(const ScaleCommandOptions& o, const GlobalOptions& g) {
     }
     throw;
   }
-}
-
-void AddAlignOptions(CLI::App* cmd, ScaleCommandOptions& o) {
-  cmd->add_flag("!--no-image-lines", o.image_lines, "Up from the cameras and planes only, not the images' vertical edges");
 }
 
 void AddScaleOptions(CLI::App* cmd, ScaleCommandOptions& o) {

@@ -23,8 +23,7 @@ struct ScaleCommandOptions {
   std::string region;        // "" = the priors table's default region
   std::string priors;        // a user's table instead of the bundled one
 };
-void AddScaleOptions(CLI::App* cmd, ScaleCommandOptions& options);  // includes AddAlignOptions
-void AddAlignOptions(CLI::App* cmd, ScaleCommandOptions& options);
+void AddScaleOptions(CLI::App* cmd, ScaleCommandOptions& options);  // also --no-image-lines
 // align + segment -> WS/aligned, scale + refine -> WS/metric, WS/report.html; prints a summary.
 void RunScaleStages(const ScaleCommandOptions& options, const GlobalOptions& global);
 

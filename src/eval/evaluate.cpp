@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "eval_internal.hpp"

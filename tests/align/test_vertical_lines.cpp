@@ -10,6 +10,7 @@
 #include <random>
 
 #include "../test_util.hpp"
+#include "align_fixture.hpp"
 #include "metricsfm/align.hpp"
 #include "metricsfm/io/reconstruction.hpp"
 #include "metricsfm/progress.hpp"
@@ -19,10 +20,6 @@ using namespace metricsfm;
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) / kDeg;
-}
 
 struct Scene {
   Reconstruction model;
@@ -115,16 +112,16 @@ TEST(VerticalLines, PlumbEdgesGiveUpThroughADistortingLens) {
   const VerticalLines vl = UpFromVerticalLines(s.model, dir.path(), start, VerticalLinesOptions{});
   ASSERT_TRUE(vl.found) << vl.reason;
   std::printf("vertical lines: %zu of %zu segments, error %.4f deg, rms %.3f deg, sigma %.4f deg\n", vl.lines,
-              vl.segments, AngleDeg(vl.up, s.up), vl.rms_deg, vl.sigma_deg);
+              vl.segments, test::AngleDeg(vl.up, s.up), vl.rms_deg, vl.sigma_deg);
   EXPECT_EQ(vl.images, 6u);
   EXPECT_GE(vl.lines, 40u);
-  EXPECT_LT(AngleDeg(vl.up, s.up), 0.05) << "lines " << vl.lines << ", rms " << vl.rms_deg;
+  EXPECT_LT(test::AngleDeg(vl.up, s.up), 0.05) << "lines " << vl.lines << ", rms " << vl.rms_deg;
   EXPECT_GT(vl.sigma_deg, 0);
   EXPECT_LT(vl.sigma_deg, 0.1);
   // The sign follows the initial estimate.
   const VerticalLines down = UpFromVerticalLines(s.model, dir.path(), -start, VerticalLinesOptions{});
   ASSERT_TRUE(down.found);
-  EXPECT_LT(AngleDeg(down.up, -s.up), 0.05);
+  EXPECT_LT(test::AngleDeg(down.up, -s.up), 0.05);
 }
 
 TEST(VerticalLines, WithoutPlumbEdgesNothingIsClaimed) {
@@ -146,7 +143,7 @@ TEST(VerticalLines, ImagesThatAreMissingOrOfAnotherSizeAreSkipped) {
   const VerticalLines vl = UpFromVerticalLines(s.model, dir.path(), s.up, VerticalLinesOptions{});
   EXPECT_EQ(vl.images_read, 4u);
   ASSERT_TRUE(vl.found) << vl.reason;
-  EXPECT_LT(AngleDeg(vl.up, s.up), 0.05);
+  EXPECT_LT(test::AngleDeg(vl.up, s.up), 0.05);
   const VerticalLines none = UpFromVerticalLines(s.model, dir.path() / "nothing-here", s.up, VerticalLinesOptions{});
   EXPECT_FALSE(none.found);
   EXPECT_NE(none.reason.find("no image could be read"), std::string::npos) << none.reason;
