@@ -88,6 +88,9 @@ struct AlignOptions {
   double curvature = 0.08;
   int min_region_voxels = 20;
   double horizontal_deg = 10.0;     // final window around up for horizontal / level for vertical planes
+  // When the lowest large horizontal support has over 3 % of the cloud below it, the points below
+  // are analysed again at this finer voxel factor for a floor (0 = never).
+  double finer_floor_voxel_factor = 2.5;
   bool manhattan_yaw = true;        // turn about up so that the dominant walls face x and y
   // The images of the cameras' model: when set, up is taken from their vertical edges where
   // enough of them agree (UpFromVerticalLines), else from the cameras and planes as before.

@@ -68,7 +68,14 @@ struct DenseLayout {
 // ---------------------------------------------------------------------------------------------
 // Our CPU multi-view stereo on an undistorted workspace.
 struct MvsOptions {
-  int max_image_size = 400;     // working resolution: longer side in pixels (0 = as undistorted)
+  int max_image_size = 512;     // working resolution: longer side in pixels (0 = as undistorted)
+  // ... and at most this fraction of the undistorted image's longer side (0 = no such limit).
+  // Matching 9x9 windows at nearly full resolution sees sensor noise and JPEG blocks, which the
+  // INTER_AREA reduction averages out. Measured (docs/dense.md): 800x600 rooms at 512 px meet the
+  // 2 cm target that 400 px misses; the TUM 640x480 frames at 512 px (0.8) gave a cloud whose
+  // desk the segmentation merged into one segment and the scale stage refused, at 0.64 (410 px)
+  // they do not.
+  double max_image_scale = 0.64;
   int num_sources = 4;          // source views per reference image
   int best_sources = 2;         // the cost of a hypothesis is the mean of its best views' costs
   int window_radius = 4;        // NCC window half size, in working pixels
@@ -105,7 +112,7 @@ enum class DenseBackend { kAuto, kCpu, kColmap };  // auto: COLMAP's when it has
 struct FusionOptions {          // passed to `colmap stereo_fusion` as --StereoFusion.*
   int min_num_pixels = 3;
   double max_reproj_error = 2;
-  double max_depth_error = 0.01;
+  double max_depth_error = 0.005;
   double max_normal_error = 45;  // degrees; our normals are noisier than COLMAP's
 };
 

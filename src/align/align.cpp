@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "../segment/planes.hpp"
 #include "metricsfm/align.hpp"
@@ -147,6 +149,75 @@ Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const planes::
   }
   *ambiguity = best_score > 0 ? std::max(0.0, second) / best_score : 1;
   return up;
+}
+
+// A floor the alignment's coarse voxels missed. A plain floor seen in parts under desks
+// reconstructs sparsely, and in a denser cloud (finer depth maps) its few points fall into too
+// few of the coarse voxels to form regions, so the lowest large support is a desk top with much
+// of the cloud below it. Looks again among the points below that support at the segmentation's
+// finer voxels (relative to those points' own spacing) for the lowest horizontal plane below
+// every camera. Returns its height (the median over the regions level with it).
+struct FinerFloor {
+  bool found = false;
+  double offset = 0;
+};
+
+FinerFloor FloorBelowSupport(const PointCloud& cloud, const Eigen::Vector3d& u, double support_h, double tol,
+                             double lowest_cam, const AlignOptions& opt) {
+  FinerFloor out;
+  std::vector<Eigen::Vector3f> below;
+  for (const auto& p : cloud.positions)
+    if (p.allFinite() && u.dot(p.cast<double>()) < support_h - tol) below.push_back(p);
+  if (below.size() < static_cast<std::size_t>(std::max(200, opt.k_neighbors + 1))) return out;
+  planes::AnalysisOptions ao;
+  ao.k_neighbors = opt.k_neighbors;
+  ao.voxel_factor = opt.finer_floor_voxel_factor;
+  ao.smoothness_deg = opt.smoothness_deg;
+  ao.curvature = opt.curvature;
+  ao.min_region_voxels = opt.min_region_voxels;
+  ao.threads = opt.threads;
+  planes::Analysis a;
+  try {
+    a = planes::Analyse(below, ao, "points below the lowest support");
+  } catch (const Error&) {
+    return out;  // too few distinct points below: keep the support
+  }
+  const double ch = std::cos(opt.horizontal_deg * kDeg);
+  const double ftol = 3.0 * a.voxel;
+  // A sparse floor far from the cameras is noisy and cut into small patches: planarity is looser
+  // here than PlanarRegions' (thickness under a third of the spread, not a fifth), and a level
+  // counts the patches within a few voxels of it together.
+  std::vector<PlaneInfo> horiz;
+  for (std::size_t r = 0; r < a.regions.size(); ++r) {
+    const auto& reg = a.regions[r];
+    if (reg.eigenvalues(0) > 0.1 * reg.eigenvalues(1) || std::abs(reg.normal.dot(u)) < ch) continue;
+    if (u.dot(reg.centroid) >= lowest_cam - ftol) continue;
+    horiz.push_back({reg.normal, reg.centroid, static_cast<double>(reg.voxels.size()), static_cast<int>(r)});
+  }
+  if (horiz.empty()) return out;
+  auto level_weight = [&](double h) {
+    double w = 0;
+    for (const auto& p : horiz)
+      if (std::abs(u.dot(p.centroid) - h) <= ftol) w += p.weight;
+    return w;
+  };
+  double wmax = 0;
+  for (const auto& p : horiz) wmax = std::max(wmax, level_weight(u.dot(p.centroid)));
+  const PlaneInfo* floor = nullptr;
+  for (const auto& p : horiz)
+    if (level_weight(u.dot(p.centroid)) >= 0.25 * wmax && (!floor || u.dot(p.centroid) < u.dot(floor->centroid)))
+      floor = &p;
+  const double f0 = u.dot(floor->centroid);
+  std::vector<double> fh;
+  for (const auto& p : horiz) {
+    if (std::abs(u.dot(p.centroid) - f0) > ftol) continue;
+    for (int v : a.regions[static_cast<std::size_t>(p.region)].voxels)
+      fh.push_back(u.dot(a.voxels[static_cast<std::size_t>(v)].cast<double>()));
+  }
+  std::nth_element(fh.begin(), fh.begin() + static_cast<long>(fh.size() / 2), fh.end());
+  out.found = true;
+  out.offset = fh[fh.size() / 2];
+  return out;
 }
 
 }  // namespace
@@ -355,15 +426,43 @@ Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* camer
   }
   std::nth_element(fh.begin(), fh.begin() + static_cast<long>(fh.size() / 2), fh.end());
   al.floor_offset = fh[fh.size() / 2];
-  std::size_t below = 0;
-  for (const auto& v : a.voxels)
-    if (u.dot(v.cast<double>()) < al.floor_offset - tol) ++below;
-  const double below_frac = static_cast<double>(below) / V;
+  auto share_below = [&](double h) {
+    std::size_t below = 0;
+    for (const auto& v : a.voxels)
+      if (u.dot(v.cast<double>()) < h - tol) ++below;
+    return static_cast<double>(below) / V;
+  };
+  double below_frac = share_below(al.floor_offset);
   al.floor_share = floor_weight / V;
   al.floor_found = below_frac <= 0.03 && floor_weight >= 0.02 * V;
+  bool finer = false;
+  if (!al.floor_found && below_frac > 0.03 && opt.finer_floor_voxel_factor > 0) {
+    const FinerFloor ff = FloorBelowSupport(cloud, u, al.floor_offset, tol, lowest_cam, opt);
+    const double ff_below = ff.found ? share_below(ff.offset) : 1.0;
+    if (ff.found && ff_below < below_frac) {
+      // Its share in the units of floor_share: the coarse voxels level with it facing up.
+      std::size_t level = 0;
+      for (std::size_t i = 0; i < a.voxels.size(); ++i)
+        if (std::abs(u.dot(a.voxels[i].cast<double>()) - ff.offset) <= tol && a.voxel_normals[i].allFinite() &&
+            std::abs(u.dot(a.voxel_normals[i].cast<double>())) >= ch)
+          ++level;
+      al.warnings.push_back("the lowest large horizontal support had " +
+                            std::to_string(static_cast<int>(100 * below_frac)) +
+                            " % of the points below it: the floor is the lowest level of the finer plane analysis below it");
+      al.floor_offset = ff.offset;
+      al.floor_share = static_cast<double>(level) / V;
+      below_frac = ff_below;
+      al.floor_found = below_frac <= 0.03 && al.floor_share >= 0.02;
+      finer = true;
+    }
+  }
   if (!al.floor_found)
-    al.warnings.push_back("no clear floor: using the lowest horizontal support (" +
-                          std::to_string(static_cast<int>(100 * below_frac)) + " % of the points lie below it)");
+    al.warnings.push_back(finer ? "no clear floor: its level holds " + std::to_string(100 * al.floor_share).substr(0, 4) +
+                                      " % of the cloud (2 % for a clear floor), " +
+                                      std::to_string(static_cast<int>(100 * below_frac)) + " % lies below it"
+                                : "no clear floor: using the lowest horizontal support (" +
+                                      std::to_string(static_cast<int>(100 * below_frac)) +
+                                      " % of the points lie below it)");
 
   if (!cam_h.empty()) {
     al.cameras = cam_h.size();

@@ -40,7 +40,7 @@ std::string StageFingerprint(const Workspace& ws, const fs::path& images, const 
   const MvsOptions& m = o.mvs;
   const FusionOptions& fu = o.fusion;
   s << images.string() << "|" << backend << "|" << o.undistort_max_image_size << "," << o.colmap_max_image_size << "|"
-    << m.max_image_size << "," << m.num_sources << "," << m.best_sources << "," << m.window_radius << ","
+    << m.max_image_size << "," << m.max_image_scale << "," << m.num_sources << "," << m.best_sources << "," << m.window_radius << ","
     << m.window_step << "," << m.iterations << "," << m.min_triangulation_angle_deg << "," << m.max_cost << ","
     << m.min_texture << "," << m.min_consistent << "," << m.max_reprojection_px << "," << m.max_relative_depth << ","
     << m.seed << "|" << fu.min_num_pixels << "," << fu.max_reproj_error << "," << fu.max_depth_error << ","

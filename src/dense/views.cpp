@@ -75,6 +75,7 @@ std::vector<View> LoadViews(const fs::path& dense_dir, const MvsOptions& opt) {
     double s = 1.0;
     const int longer = std::max(img.cols, img.rows);
     if (opt.max_image_size > 0 && longer > opt.max_image_size) s = double(opt.max_image_size) / longer;
+    if (opt.max_image_scale > 0) s = std::min(s, opt.max_image_scale);
     v.width = std::max(1, int(std::lround(img.cols * s)));
     v.height = std::max(1, int(std::lround(img.rows * s)));
     cv::Mat small;

@@ -119,6 +119,31 @@ TEST_F(AlignTest, BadInputsGiveOneLineErrorsOfKindBadInput) {
   for (const std::string& m : {single, none}) EXPECT_EQ(m.find('\n'), std::string::npos);
 }
 
+// TUM's office: a plain floor seen only in small patches under a large desk top. Each patch is
+// too small beside the desk to count as the lowest large support, so the desk is taken, with
+// the wall below it and the patches under it; the finer analysis of what lies below finds the
+// floor as the lowest level its patches share.
+TEST_F(AlignTest, FloorSeenInSmallPatchesUnderADeskTopIsFoundBelowIt) {
+  PointCloud c;
+  AddPatch(c, {0, 0, 0.74}, {3, 0, 0}, {0, 1.5, 0}, 0.01);  // desk top
+  AddPatch(c, {0, 1.6, 0}, {3, 0, 0}, {0, 0, 2.5}, 0.01);   // wall behind it, down to the floor
+  AddPatch(c, {3.1, -2, 0}, {0, 3.6, 0}, {0, 0, 2.5}, 0.01);  // side wall
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) AddPatch(c, {0.1 + 0.7 * i, -1.8 + 0.5 * j, 0}, {0.3, 0, 0}, {0, 0.3, 0}, 0.01);
+  const auto room = test::MakeSynthRoom(1, 0.5, test::Similarity{});
+  AlignOptions coarse_only;
+  coarse_only.finer_floor_voxel_factor = 0;
+  const Alignment desk = EstimateAlignment(c, &room.cameras, coarse_only, "desk");
+  EXPECT_NEAR(desk.floor_offset, 0.74, 0.02) << "the patches alone should not make a large support";
+  EXPECT_FALSE(desk.floor_found);
+  const Alignment a = EstimateAlignment(c, &room.cameras, {}, "desk");
+  EXPECT_NEAR(a.floor_offset, 0.0, 0.01);
+  EXPECT_GT(a.floor_share, 0.0);
+  bool said = false;
+  for (const auto& w : a.warnings) said |= w.find("finer plane analysis") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 TEST_F(AlignTest, NaNPointsAreSkippedAndCounted) {
   std::mt19937_64 rng(8);
   const auto sim = test::RandomSimilarity(rng);

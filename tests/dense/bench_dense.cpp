@@ -1,7 +1,7 @@
 // bench_dense: the dense stage on a reconstructed synthetic room, timed and scored.
 //   bench_dense WS DATASET PRESET SEED [key=value ...]
 // DATASET is generated (as `metricsfm synth --preset PRESET --seed SEED` would) when it has no
-// truth.json, and WS gets its sparse model (ReconstructSparse) when it has none. Keys: max_image_size, iterations, num_sources, best_sources,
+// truth.json, and WS gets its sparse model (ReconstructSparse) when it has none. Keys: max_image_size, max_image_scale, iterations, num_sources, best_sources,
 // window_radius, window_step, max_cost, min_texture, min_consistent, threads, images, width,
 // height (the synth overrides the dataset was made with), skip_dense=1 (score WS/dense/fused.ply).
 // Prints one line of figures; run it under /usr/bin/time -v for the peak memory.
@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
     opt.force = true;
     MvsOptions& m = opt.mvs;
     m.max_image_size = int(get("max_image_size", m.max_image_size));
+    m.max_image_scale = get("max_image_scale", m.max_image_scale);
     m.iterations = int(get("iterations", m.iterations));
     m.num_sources = int(get("num_sources", m.num_sources));
     m.best_sources = int(get("best_sources", m.best_sources));
