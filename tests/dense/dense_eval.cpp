@@ -53,7 +53,7 @@ std::string DenseScore::Text() const {
     << "% completeness_5cm=" << 100 * completeness_5cm << "% (of " << scan_visible
      << " visible scan points; floor " << 100 * completeness_floor << "% walls " << 100 * completeness_walls
     << "% ceiling " << 100 * completeness_ceiling << "% furniture " << 100 * completeness_furniture
-    << "%) within_2cm by surface (floor " << 100 * within_2cm_floor << "% walls " << 100 * within_2cm_walls
+    << "%; walls are " << 100 * visible_walls_share << "% of the visible surface) within_2cm by surface (floor " << 100 * within_2cm_floor << "% walls " << 100 * within_2cm_walls
     << "% furniture " << 100 * within_2cm_furniture << "%, walls hold " << 100 * walls_share
     << "% of the points) median_error=" << 100 * median_error_m << "cm fit_rms=" << 100 * fit_rms_m << "cm";
   return s.str();
@@ -169,6 +169,7 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
   for (int i = 0; i < 4; ++i)
     if (kind_visible[i]) *kinds[i] = double(kind_covered[i]) / double(kind_visible[i]);
   score.scan_visible = visible;
+  if (visible) score.visible_walls_share = double(kind_visible[1]) / double(visible);
   score.completeness_5cm = visible ? double(covered) / double(visible) : 0;
   return score;
 }

@@ -23,6 +23,7 @@ struct DenseScore {
   // Within 2 cm by the kind of the nearest true surface, and the share of fused points on walls.
   double within_2cm_floor = -1, within_2cm_walls = -1, within_2cm_ceiling = -1, within_2cm_furniture = -1;
   double walls_share = 0;
+  double visible_walls_share = 0;         // walls' share of the visible scan points (completeness)
   double fit_rms_m = 0, fit_scale = 0;    // camera-centre similarity
   std::string Text() const;
 };
