@@ -89,6 +89,23 @@ struct MvsOptions {
   int min_consistent = 2;
   double max_reprojection_px = 2.0;
   double max_relative_depth = 0.01;
+  // Weak texture (see src/dense/planar_fill.cpp): large scene planes fitted to the filtered
+  // depths give depths to empty pixels on them that the other views confirm.
+  bool plane_fill = true;
+  int max_planes = 12;
+  double plane_min_share = 0.01;        // of the sampled precise filtered points
+  double plane_fit_max_cost = 0.3;      // precise: PatchMatch cost (1 - NCC) at most this
+  double plane_inlier_distance = 0.004; // of the median depth
+  double plane_max_normal_deg = 20;     // point normal against the plane's
+  double plane_cell = 0.02;             // occupancy cell on a plane, of the median depth
+  double plane_close = 0.15;            // gaps in a plane's occupancy closed up to this, same unit
+  int plane_ransac_iterations = 400;
+  double plane_max_incidence_deg = 80;  // rays this oblique to a plane get no depth from it
+  double plane_free_space = 0.02;       // relative depth by which a source seeing behind vetoes
+  double plane_uniform_std = 0.01;      // window std (grey 0..1) below which brightness is compared
+  double plane_max_brightness_difference = 0.02;
+  double plane_min_ncc = 0.5;
+  int plane_min_views = 2;              // source views that must look the same
   int threads = 0;              // 0 = all cores
   unsigned seed = 1;            // random initialisation (deterministic per image)
 };
@@ -98,6 +115,8 @@ struct MvsSummary {
   std::size_t valid_photometric = 0, valid_geometric = 0;  // pixels with a depth, all images
   int width = 0, height = 0;    // working resolution of the first image
   double stereo_seconds = 0, filter_seconds = 0;
+  std::size_t scene_planes = 0, plane_filled = 0;  // plane_fill: planes found, pixels given depth
+  double plane_seconds = 0;
 };
 
 // Reads <dense>/sparse and <dense>/images, computes a depth and normal map per image and writes

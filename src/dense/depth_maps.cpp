@@ -2,6 +2,9 @@
 // threads (one image per thread: no sharing inside a view's PatchMatch, and the load balances
 // over dozens of images), written in COLMAP's format and names.
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <opencv2/imgproc.hpp>
 #include <chrono>
 #include <exception>
 #include <fstream>
@@ -81,13 +84,12 @@ MvsSummary ComputeDepthMaps(const fs::path& dense_dir, const MvsOptions& opt) {
   summary.stereo_seconds = Since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  std::vector<std::size_t> kept(std::size_t(n), 0);
+  std::vector<dense::DepthNormal> geometric(static_cast<std::size_t>(n));
   {
     Progress progress("dense: filter", std::size_t(n));
     ParallelFor(n, threads, [&](int i) {
-      const dense::DepthNormal g = dense::GeometricFilter(views, photometric, i, opt);
-      kept[std::size_t(i)] = g.valid;
-      WriteMaps(layout, views[std::size_t(i)].name, "geometric", g);
+      geometric[std::size_t(i)] = dense::GeometricFilter(views, photometric, i, opt);
+      if (!opt.plane_fill) WriteMaps(layout, views[std::size_t(i)].name, "geometric", geometric[std::size_t(i)]);
       progress.Advance();
     });
     progress.Finish();
@@ -95,7 +97,30 @@ MvsSummary ComputeDepthMaps(const fs::path& dense_dir, const MvsOptions& opt) {
   summary.filter_seconds = Since(t0);
   for (int i = 0; i < n; ++i) {
     summary.valid_photometric += photometric[std::size_t(i)].valid;
-    summary.valid_geometric += kept[std::size_t(i)];
+    summary.valid_geometric += geometric[std::size_t(i)].valid;
+  }
+  photometric.clear();
+  photometric.shrink_to_fit();
+
+  if (opt.plane_fill) {
+    t0 = std::chrono::steady_clock::now();
+    const std::vector<dense::ScenePlane> planes = dense::DetectScenePlanes(views, geometric, opt);
+    summary.scene_planes = planes.size();
+    if (std::getenv("MFM_DEBUG_PLANES"))
+      for (const auto& p : planes)
+        std::fprintf(stderr, "plane n=(%.3f %.3f %.3f) d=%.3f support=%zu cells=%d of %dx%d\n", p.n.x(), p.n.y(),
+                     p.n.z(), p.d, p.support, cv::countNonZero(p.mask), p.mask.cols, p.mask.rows);
+    std::vector<std::size_t> filled(std::size_t(n), 0);
+    Progress progress("dense: planes", std::size_t(n));
+    ParallelFor(n, threads, [&](int i) {
+      dense::DepthNormal out;
+      filled[std::size_t(i)] = dense::FillFromScenePlanes(views, geometric, planes, i, opt, out);
+      WriteMaps(layout, views[std::size_t(i)].name, "geometric", out);
+      progress.Advance();
+    });
+    progress.Finish();
+    for (std::size_t f : filled) summary.plane_filled += f;
+    summary.plane_seconds = Since(t0);
   }
   // stereo_fusion fuses the images fusion.cfg lists.
   WriteFileAtomically(layout.fusion_cfg(), [&](std::ofstream& out) {

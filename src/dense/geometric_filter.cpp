@@ -31,7 +31,8 @@ DepthNormal GeometricFilter(const std::vector<View>& views, const std::vector<De
                             const MvsOptions& opt) {
   const View& ref = views[std::size_t(ref_index)];
   const DepthNormal& in = maps[std::size_t(ref_index)];
-  DepthNormal out{DenseMap(ref.width, ref.height, 1), DenseMap(ref.width, ref.height, 3), 0};
+  DepthNormal out{DenseMap(ref.width, ref.height, 1), DenseMap(ref.width, ref.height, 3),
+                  DenseMap(ref.width, ref.height, 1), 0};
   struct Rel {
     Eigen::Matrix3f R;  // ref camera -> source camera
     Eigen::Vector3f t;
@@ -72,6 +73,7 @@ DepthNormal GeometricFilter(const std::vector<View>& views, const std::vector<De
       }
       if (agree < opt.min_consistent) continue;
       out.depth.at(row, col) = d;
+      if (!in.cost.data.empty()) out.cost.at(row, col) = in.cost.at(row, col);
       for (int c = 0; c < 3; ++c) out.normal.at(row, col, c) = in.normal.at(row, col, c);
       ++out.valid;
     }

@@ -31,6 +31,7 @@ std::vector<View> LoadViews(const std::filesystem::path& dense_dir, const MvsOpt
 // PatchMatch for one reference view; fills depth (1 channel, 0 = none) and normal (3 channels).
 struct DepthNormal {
   DenseMap depth, normal;
+  DenseMap cost;  // PatchMatch's matching cost (1 - NCC) where there is a depth; kept in memory only
   std::size_t valid = 0;
 };
 DepthNormal PatchMatchView(const std::vector<View>& views, int ref, const MvsOptions& options);
@@ -38,5 +39,29 @@ DepthNormal PatchMatchView(const std::vector<View>& views, int ref, const MvsOpt
 // Keeps the depths of `ref` that at least min_consistent source maps confirm.
 DepthNormal GeometricFilter(const std::vector<View>& views, const std::vector<DepthNormal>& maps, int ref,
                             const MvsOptions& options);
+
+// A large plane of the scene (wall, floor, ceiling, table top) found in the filtered maps,
+// n . X + d = 0 in world coordinates; `mask` marks the cells of its (u, v) coordinates that it
+// occupies (cell `cell`, origin (u0, v0)).
+struct ScenePlane {
+  Eigen::Vector3f n, u, v;
+  float d = 0;
+  float u0 = 0, v0 = 0, cell = 1;
+  cv::Mat1b mask;
+  std::size_t support = 0;  // inlier points (of the sampled ones)
+  bool Covers(const Eigen::Vector3f& X) const {
+    const float a = (u.dot(X) - u0) / cell, b = (v.dot(X) - v0) / cell;
+    if (!(a >= 0 && b >= 0 && a < float(mask.cols) && b < float(mask.rows))) return false;
+    return mask(int(b), int(a)) != 0;
+  }
+};
+std::vector<ScenePlane> DetectScenePlanes(const std::vector<View>& views, const std::vector<DepthNormal>& maps,
+                                          const MvsOptions& options);
+
+// `out` = maps[ref] with empty pixels filled from the planes where they are consistent with the
+// other views (see planar_fill.cpp); returns how many were filled.
+std::size_t FillFromScenePlanes(const std::vector<View>& views, const std::vector<DepthNormal>& maps,
+                                const std::vector<ScenePlane>& planes, int ref, const MvsOptions& options,
+                                DepthNormal& out);
 
 }  // namespace metricsfm::dense

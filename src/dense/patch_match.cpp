@@ -212,7 +212,7 @@ Eigen::Vector3f PerturbNormal(Rng& rng, const Eigen::Vector3f& n, const Eigen::V
 DepthNormal PatchMatchView(const std::vector<View>& views, int ref_index, const MvsOptions& opt) {
   const View& ref = views[std::size_t(ref_index)];
   const int W = ref.width, H = ref.height;
-  DepthNormal out{DenseMap(W, H, 1), DenseMap(W, H, 3), 0};
+  DepthNormal out{DenseMap(W, H, 1), DenseMap(W, H, 3), DenseMap(W, H, 1), 0};
   const PlaneCost cost(views, ref_index, opt);
   if (!cost.HasSources() || !(ref.depth_max > ref.depth_min) || ref.depth_min <= 0) return out;
   const int margin = cost.margin();
@@ -294,6 +294,7 @@ DepthNormal PatchMatchView(const std::vector<View>& views, int ref_index, const 
       const std::size_t i = std::size_t(v) * W + u;
       if (!textured[i] || best[i] > opt.max_cost) continue;
       out.depth.at(v, u) = depth[i];
+      out.cost.at(v, u) = best[i];
       for (int c = 0; c < 3; ++c) out.normal.at(v, u, c) = normal[i](c);
       ++out.valid;
     }

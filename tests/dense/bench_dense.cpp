@@ -54,6 +54,19 @@ int main(int argc, char** argv) {
     m.max_relative_depth = get("max_relative_depth", m.max_relative_depth);
     m.max_reprojection_px = get("max_reprojection_px", m.max_reprojection_px);
     m.min_triangulation_angle_deg = get("min_angle", m.min_triangulation_angle_deg);
+    m.plane_fill = get("plane_fill", m.plane_fill ? 1 : 0) != 0;
+    m.max_planes = int(get("max_planes", m.max_planes));
+    m.plane_min_share = get("plane_min_share", m.plane_min_share);
+    m.plane_inlier_distance = get("plane_inlier_distance", m.plane_inlier_distance);
+    m.plane_fit_max_cost = get("plane_fit_max_cost", m.plane_fit_max_cost);
+    m.plane_cell = get("plane_cell", m.plane_cell);
+    m.plane_close = get("plane_close", m.plane_close);
+    m.plane_max_normal_deg = get("plane_max_normal_deg", m.plane_max_normal_deg);
+    m.plane_free_space = get("plane_free_space", m.plane_free_space);
+    m.plane_uniform_std = get("plane_uniform_std", m.plane_uniform_std);
+    m.plane_max_brightness_difference = get("plane_max_brightness_difference", m.plane_max_brightness_difference);
+    m.plane_min_ncc = get("plane_min_ncc", m.plane_min_ncc);
+    m.plane_min_views = int(get("plane_min_views", m.plane_min_views));
     opt.fusion.max_depth_error = get("max_depth_error", opt.fusion.max_depth_error);
     opt.fusion.max_reproj_error = get("max_reproj_error", opt.fusion.max_reproj_error);
     opt.fusion.min_num_pixels = int(get("min_num_pixels", opt.fusion.min_num_pixels));
@@ -91,6 +104,8 @@ int main(int argc, char** argv) {
     getrusage(RUSAGE_SELF, &self);
     getrusage(RUSAGE_CHILDREN, &kids);
     auto secs = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+    std::printf("scene_planes=%zu plane_filled_px=%zu plane_s=%.1f\n", s.mvs.scene_planes, s.mvs.plane_filled,
+                s.mvs.plane_seconds);
     std::printf("cpu_dense_s=%.1f cpu_colmap_s=%.1f photometric_px=%zu geometric_px=%zu work=%dx%d\n",
                 secs(self.ru_utime) + secs(self.ru_stime) - secs(before.ru_utime) - secs(before.ru_stime), secs(kids.ru_utime) + secs(kids.ru_stime) - secs(kids_before.ru_utime) - secs(kids_before.ru_stime),
                 s.mvs.valid_photometric, s.mvs.valid_geometric, s.mvs.width, s.mvs.height);

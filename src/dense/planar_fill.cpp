@@ -1,0 +1,344 @@
+// Scene planes for weak texture. Painted walls and ceilings give NCC windows nothing but sensor
+// noise, so PatchMatch's depths there are scattered and the geometric filter rightly drops them.
+// Their few kept depths, and the kept depths of everything flush with them (skirting boards,
+// posters, sockets, corners), are nevertheless plenty to fit the plane itself: one least-squares
+// plane over thousands of noisy points is far more precise than any one of them.
+//
+// DetectScenePlanes: points from every view's filtered map, sequential RANSAC with normal
+// agreement, each plane bounded by the cells its inliers occupy, gaps closed.
+// FillFromScenePlanes: an empty pixel whose ray meets a plane where it is gets that depth
+// when (1) no source view sees through the point (a kept depth behind it: free space, e.g. a
+// door opening, or a plane's closed gap that is not there), trying the next plane along the ray
+// when one does, and (2) the window warped by the plane into at least `plane_min_views` source
+// views where the point is not occluded looks the same: NCC for texture, equal mean brightness
+// for the uniform windows the walls are made of.
+#include <algorithm>
+#include <cstdlib>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+
+#include "mvs.hpp"
+
+namespace metricsfm::dense {
+namespace {
+
+struct ScenePoint {
+  Eigen::Vector3f X, n;  // world position and unit normal
+  bool precise;          // matched with a low cost: texture, not a weakly textured wall's noise
+};
+
+Eigen::Vector3f Center(const View& v) { return -(v.R.transpose() * v.t); }
+
+// Weighted least-squares plane (unit normal kept on n's side, offset) through the points.
+void FitPlane(const std::vector<ScenePoint>& pts, const std::vector<std::size_t>& idx, const std::vector<double>& w,
+              Eigen::Vector3f& n, float& d) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double wsum = 0;
+  for (std::size_t j = 0; j < idx.size(); ++j) mean += w[j] * pts[idx[j]].X.cast<double>(), wsum += w[j];
+  if (wsum <= 0) return;
+  mean /= wsum;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t j = 0; j < idx.size(); ++j) {
+    const Eigen::Vector3d e = pts[idx[j]].X.cast<double>() - mean;
+    cov += w[j] * e * e.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const Eigen::Vector3d nn = es.eigenvectors().col(0);
+  n = (nn.dot(n.cast<double>()) < 0 ? -nn : nn).cast<float>();
+  d = -n.dot(mean.cast<float>());
+}
+
+// The plane refined over the points near it with Tukey's biweight at a scale taken from the
+// residuals (MAD). A plain refit over a band narrower than the depth noise (walls) would keep
+// whatever tilt RANSAC's three points had: every tilted band holds about as many points.
+void RobustRefit(const std::vector<ScenePoint>& pts, const std::vector<std::size_t>& remaining, float thr,
+                 float cos_normal, Eigen::Vector3f& n, float& d) {
+  std::vector<std::size_t> near;
+  std::vector<double> r, w;
+  for (int it = 0; it < 8; ++it) {
+    near.clear();
+    r.clear();
+    for (std::size_t k : remaining) {
+      const float e = n.dot(pts[k].X) + d;
+      if (std::abs(e) < 5 * thr && std::abs(n.dot(pts[k].n)) > cos_normal) near.push_back(k), r.push_back(e);
+    }
+    if (near.size() < 3) return;
+    std::vector<double> a(r.size());
+    for (std::size_t j = 0; j < r.size(); ++j) a[j] = std::abs(r[j]);
+    std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(a.size() / 2), a.end());
+    const double c = 4.685 * std::max(1.4826 * a[a.size() / 2], 0.25 * double(thr));
+    w.assign(r.size(), 0.0);
+    for (std::size_t j = 0; j < r.size(); ++j) {
+      const double u = r[j] / c;
+      if (std::abs(u) < 1) w[j] = (1 - u * u) * (1 - u * u);
+    }
+    FitPlane(pts, near, w, n, d);
+  }
+}
+
+// Bilinear grey value; false outside the image.
+bool Sample(const cv::Mat& img, float x, float y, float& out) {
+  if (!(x >= 0 && y >= 0 && x < float(img.cols - 1) && y < float(img.rows - 1))) return false;
+  const int x0 = int(x), y0 = int(y);
+  const float ax = x - float(x0), ay = y - float(y0);
+  const float* p = img.ptr<float>(y0) + x0;
+  const std::size_t stride = img.step1();
+  const float top = p[0] + ax * (p[1] - p[0]);
+  const float bottom = p[stride] + ax * (p[stride + 1] - p[stride]);
+  out = top + ay * (bottom - top);
+  return true;
+}
+
+// Depth at the nearest pixel (0 = none or outside).
+float NearestDepth(const DenseMap& d, float x, float y) {
+  const int c = int(std::lround(x)), r = int(std::lround(y));
+  if (c < 0 || r < 0 || c >= d.width || r >= d.height) return 0;
+  return d.at(r, c);
+}
+
+}  // namespace
+
+std::vector<ScenePlane> DetectScenePlanes(const std::vector<View>& views, const std::vector<DepthNormal>& maps,
+                                          const MvsOptions& opt) {
+  // Points from every view's kept depths, on a grid sized for ~300k points in all.
+  std::size_t total = 0;
+  for (const auto& m : maps) total += m.valid;
+  const int stride = std::max(1, int(std::ceil(std::sqrt(double(total) / 300000.0))));
+  std::vector<ScenePoint> pts;
+  std::vector<float> depths;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const View& v = views[i];
+    const DepthNormal& m = maps[i];
+    for (int row = 0; row < v.height; row += stride)
+      for (int col = 0; col < v.width; col += stride) {
+        const float z = m.depth.at(row, col);
+        if (z <= 0) continue;
+        const Eigen::Vector3f Xc = z * (v.Kinv * Eigen::Vector3f(float(col), float(row), 1.0f));
+        const Eigen::Vector3f nc(m.normal.at(row, col, 0), m.normal.at(row, col, 1), m.normal.at(row, col, 2));
+        const bool precise = m.cost.data.empty() || m.cost.at(row, col) <= float(opt.plane_fit_max_cost);
+        pts.push_back({v.R.transpose() * (Xc - v.t), (v.R.transpose() * nc).normalized(), precise});
+        depths.push_back(z);
+      }
+  }
+  std::vector<ScenePlane> planes;
+  if (pts.size() < 1000) return planes;
+  std::nth_element(depths.begin(), depths.begin() + std::ptrdiff_t(depths.size() / 2), depths.end());
+  const float scale = depths[depths.size() / 2];
+  const float thr = float(opt.plane_inlier_distance) * scale;
+  const float cos_normal = float(std::cos(opt.plane_max_normal_deg * M_PI / 180.0));
+  // Planes are found and fitted on the precise points only (the kept depths of weak texture
+  // scatter by a percent of the depth, and where they lean on furniture against a wall they tilt
+  // its plane by a degree); where a plane lies is marked by all points on it.
+  std::vector<std::size_t> remaining, all_remaining(pts.size());
+  std::iota(all_remaining.begin(), all_remaining.end(), std::size_t(0));
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    if (pts[k].precise) remaining.push_back(k);
+  const std::size_t min_support = std::size_t(opt.plane_min_share * double(remaining.size()));
+  std::mt19937 rng(opt.seed * 7919u + 17u);
+  auto is_inlier = [&](const ScenePoint& p, const Eigen::Vector3f& n, float d) {
+    return std::abs(n.dot(p.X) + d) < thr && std::abs(n.dot(p.n)) > cos_normal;
+  };
+  while (int(planes.size()) < opt.max_planes && remaining.size() > min_support && remaining.size() >= 3) {
+    // Hypotheses scored on a subsample of what no plane has taken yet.
+    std::vector<std::size_t> probe;
+    const std::size_t probe_n = std::min<std::size_t>(remaining.size(), 20000);
+    std::uniform_int_distribution<std::size_t> pick(0, remaining.size() - 1);
+    for (std::size_t k = 0; k < probe_n; ++k) probe.push_back(remaining[pick(rng)]);
+    Eigen::Vector3f best_n = Eigen::Vector3f::UnitZ();
+    float best_d = 0;
+    std::size_t best_score = 0;
+    for (int it = 0; it < opt.plane_ransac_iterations; ++it) {
+      const ScenePoint& a = pts[remaining[pick(rng)]];
+      const ScenePoint& b = pts[remaining[pick(rng)]];
+      const ScenePoint& c = pts[remaining[pick(rng)]];
+      Eigen::Vector3f n = (b.X - a.X).cross(c.X - a.X);
+      if (n.norm() < 1e-12f) continue;
+      n.normalize();
+      const float d = -n.dot(a.X);
+      std::size_t score = 0;
+      for (std::size_t k : probe) score += is_inlier(pts[k], n, d);
+      if (score > best_score) {
+        best_score = score;
+        best_n = n;
+        best_d = d;
+      }
+    }
+    if (best_score < 3) break;
+    RobustRefit(pts, remaining, thr, cos_normal, best_n, best_d);
+    std::size_t support = 0;
+    for (std::size_t k : remaining) support += is_inlier(pts[k], best_n, best_d);
+    std::vector<std::size_t> inliers;
+    for (std::size_t k : all_remaining)
+      if (is_inlier(pts[k], best_n, best_d)) inliers.push_back(k);
+    if (support < min_support) break;
+    ScenePlane plane;
+    plane.n = best_n;
+    plane.d = best_d;
+    plane.u = best_n.unitOrthogonal();
+    plane.v = best_n.cross(plane.u);
+    plane.support = support;
+    // Where the plane is: cells holding inliers, gaps up to plane_close (relative) closed, so a
+    // wall's sparse kept depths cover the wall but two table tops at one height stay apart.
+    float umin = 1e30f, vmin = 1e30f, umax = -1e30f, vmax = -1e30f;
+    for (std::size_t k : inliers) {
+      const float a = plane.u.dot(pts[k].X), b = plane.v.dot(pts[k].X);
+      umin = std::min(umin, a), umax = std::max(umax, a), vmin = std::min(vmin, b), vmax = std::max(vmax, b);
+    }
+    plane.cell = float(opt.plane_cell) * scale;
+    const int pad = int(std::ceil(opt.plane_close / opt.plane_cell)) + 1;
+    plane.u0 = umin - float(pad) * plane.cell;
+    plane.v0 = vmin - float(pad) * plane.cell;
+    const int cols = int((umax - umin) / plane.cell) + 2 * pad + 1, rows = int((vmax - vmin) / plane.cell) + 2 * pad + 1;
+    if (cols > 4000 || rows > 4000) break;  // a plane of stray points spread over the scene
+    cv::Mat1b occupied(rows, cols, std::uint8_t(0));
+    for (std::size_t k : inliers)
+      occupied(int((plane.v.dot(pts[k].X) - plane.v0) / plane.cell), int((plane.u.dot(pts[k].X) - plane.u0) / plane.cell)) = 255;
+    const int r = int(std::lround(opt.plane_close / opt.plane_cell / 2));
+    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));
+    cv::morphologyEx(occupied, plane.mask, cv::MORPH_CLOSE, kernel);
+    cv::dilate(plane.mask, plane.mask, cv::Mat());
+    planes.push_back(std::move(plane));
+    for (auto* set : {&remaining, &all_remaining}) {
+      std::vector<std::size_t> rest;
+      for (std::size_t k : *set)
+        if (!is_inlier(pts[k], best_n, best_d)) rest.push_back(k);
+      set->swap(rest);
+    }
+  }
+  return planes;
+}
+
+std::size_t FillFromScenePlanes(const std::vector<View>& views, const std::vector<DepthNormal>& maps,
+                                const std::vector<ScenePlane>& planes, int ref_index, const MvsOptions& opt,
+                                DepthNormal& out) {
+  const View& ref = views[std::size_t(ref_index)];
+  const DepthNormal& kept = maps[std::size_t(ref_index)];
+  out = kept;
+  if (std::getenv("MFM_ONLY_FILLED")) {
+    std::fill(out.depth.data.begin(), out.depth.data.end(), 0.0f);
+    out.valid = 0;
+  }
+  if (planes.empty()) return 0;
+  const Eigen::Vector3f C = Center(ref);
+  struct Src {
+    const View* view;
+    const DepthNormal* map;
+    Eigen::Matrix3f R;  // ref camera -> source camera
+    Eigen::Vector3f t;
+  };
+  std::vector<Src> srcs;
+  for (int s : ref.sources) {
+    const View& v = views[std::size_t(s)];
+    const Eigen::Matrix3f R = v.R * ref.R.transpose();
+    srcs.push_back({&v, &maps[std::size_t(s)], R, v.t - R * ref.t});
+  }
+  const int half = opt.window_radius / std::max(1, opt.window_step);
+  const int step = std::max(1, opt.window_step);
+  const int margin = half * step;
+  const float free_rel = float(opt.plane_free_space);
+  const float cos_grazing = float(std::cos(opt.plane_max_incidence_deg * M_PI / 180.0));
+  const int nsamp = (2 * half + 1) * (2 * half + 1);
+  std::vector<float> rv(static_cast<std::size_t>(nsamp));
+  std::vector<std::pair<float, int>> hits;
+  std::size_t filled = 0;
+
+  for (int row = margin; row < ref.height - margin; ++row)
+    for (int col = margin; col < ref.width - margin; ++col) {
+      if (kept.depth.at(row, col) > 0) continue;
+      const Eigen::Vector3f ray_c = ref.Kinv * Eigen::Vector3f(float(col), float(row), 1.0f);
+      const Eigen::Vector3f ray_w = ref.R.transpose() * ray_c;
+      hits.clear();
+      for (std::size_t p = 0; p < planes.size(); ++p) {
+        const ScenePlane& pl = planes[p];
+        const float denom = pl.n.dot(ray_w);
+        if (std::abs(denom) < cos_grazing * ray_w.norm()) continue;  // seen too obliquely
+        const float z = -(pl.n.dot(C) + pl.d) / denom;
+        if (!(z > ref.depth_min && z < ref.depth_max)) continue;
+        const Eigen::Vector3f X = C + z * ray_w;
+        if (!pl.Covers(X)) continue;
+        hits.emplace_back(z, int(p));
+      }
+      std::sort(hits.begin(), hits.end());
+      for (const auto& [z, p] : hits) {
+        const ScenePlane& pl = planes[std::size_t(p)];
+        // The plane in the reference camera's frame: n_c . X + d_c = 0.
+        const Eigen::Vector3f n_c = ref.R * pl.n;
+        const float d_c = pl.d - n_c.dot(ref.t);
+        const Eigen::Vector3f X = z * ray_c;
+        bool seen_through = false;
+        int agree = 0;
+        // Reference window.
+        float rsum = 0, rsum2 = 0;
+        for (int dy = -half, k = 0; dy <= half; ++dy)
+          for (int dx = -half; dx <= half; ++dx, ++k) {
+            rv[std::size_t(k)] = ref.gray.at<float>(row + dy * step, col + dx * step);
+            rsum += rv[std::size_t(k)];
+            rsum2 += rv[std::size_t(k)] * rv[std::size_t(k)];
+          }
+        const float rmean = rsum / float(nsamp);
+        const float rstd = std::sqrt(std::max(0.0f, rsum2 / float(nsamp) - rmean * rmean));
+        for (const Src& s : srcs) {
+          const Eigen::Vector3f Xs = s.R * X + s.t;
+          if (Xs.z() <= 0) continue;
+          const Eigen::Vector3f ps = s.view->K * Xs;
+          const float xs = ps.x() / ps.z(), ys = ps.y() / ps.z();
+          const float ds = NearestDepth(s.map->depth, xs, ys);
+          if (ds > 0 && Xs.z() < ds * (1 - free_rel)) {
+            seen_through = true;  // the source sees a surface behind the point
+            break;
+          }
+          if (ds > 0 && Xs.z() > ds * (1 + free_rel)) continue;  // occluded in this source
+          // The window warped into the source through the plane.
+          float ssum = 0, ssum2 = 0, cross = 0;
+          bool inside = true;
+          for (int dy = -half, k = 0; dy <= half && inside; ++dy)
+            for (int dx = -half; dx <= half; ++dx, ++k) {
+              const Eigen::Vector3f r = ref.Kinv * Eigen::Vector3f(float(col + dx * step), float(row + dy * step), 1.0f);
+              const float denom = n_c.dot(r);
+              if (std::abs(denom) < 1e-9f) {
+                inside = false;
+                break;
+              }
+              const Eigen::Vector3f q = s.view->K * (s.R * ((-d_c / denom) * r) + s.t);
+              float val = 0;
+              if (q.z() <= 0 || !Sample(s.view->gray, q.x() / q.z(), q.y() / q.z(), val)) {
+                inside = false;
+                break;
+              }
+              ssum += val;
+              ssum2 += val * val;
+              cross += val * rv[std::size_t(k)];
+            }
+          if (!inside) continue;
+          const float smean = ssum / float(nsamp);
+          const float sstd = std::sqrt(std::max(0.0f, ssum2 / float(nsamp) - smean * smean));
+          const float tex = float(opt.plane_uniform_std);
+          bool same = false;
+          if (rstd < tex && sstd < tex) {
+            same = std::abs(smean - rmean) < float(opt.plane_max_brightness_difference);
+          } else if (rstd >= tex && sstd >= tex) {
+            const float ncc = (cross / float(nsamp) - rmean * smean) / (rstd * sstd);
+            same = ncc > float(opt.plane_min_ncc);
+          }
+          agree += same;
+        }
+        if (seen_through) continue;  // try the next plane along the ray
+        if (agree >= opt.plane_min_views) {
+          out.depth.at(row, col) = z;
+          Eigen::Vector3f n = n_c;
+          if (n.dot(ray_c) > 0) n = -n;
+          for (int c = 0; c < 3; ++c) out.normal.at(row, col, c) = n(c);
+          ++out.valid;
+          ++filled;
+        }
+        break;  // the nearest plane not seen through is the one visible here
+      }
+    }
+  return filled;
+}
+
+}  // namespace metricsfm::dense
