@@ -100,6 +100,114 @@ float NearestDepth(const DenseMap& d, float x, float y) {
   return d.at(r, c);
 }
 
+// Manhattan walls: vertical planes perpendicular to the floor and to each other, each placed at
+// the outermost substantial level of the precise points facing into the room, beyond every
+// camera. Their kept depths on weak texture are too noisy to fit, but their edges, sockets,
+// posters and corners are precise. Each wall is bounded by the room's extent.
+std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const std::vector<Eigen::Vector3f>& centers,
+                                       const ScenePlane& floor, float thr, float cell, float skirting) {
+  std::vector<ScenePlane> walls;
+  const Eigen::Vector3f up = floor.n;
+  const Eigen::Vector3f e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+  const float sin15 = std::sin(15.0f * float(M_PI) / 180.0f), cos15 = std::cos(15.0f * float(M_PI) / 180.0f);
+  double c4 = 0, s4 = 0;
+  for (const auto& p : pts) {
+    if (!p.precise || std::abs(p.n.dot(up)) > sin15) continue;
+    const double th = std::atan2(p.n.dot(e2), p.n.dot(e1));
+    c4 += std::cos(4 * th), s4 += std::sin(4 * th);
+  }
+  if (c4 == 0 && s4 == 0) return walls;
+  const float yaw = float(std::atan2(s4, c4) / 4);
+  const Eigen::Vector3f a0 = std::cos(yaw) * e1 + std::sin(yaw) * e2, a1 = up.cross(a0);
+  // Room extent: percentiles of all points along the axes and up.
+  auto percentile = [&](const Eigen::Vector3f& axis, double q) {
+    std::vector<float> c;
+    c.reserve(pts.size());
+    for (const auto& p : pts) c.push_back(axis.dot(p.X));
+    std::nth_element(c.begin(), c.begin() + std::ptrdiff_t(q * double(c.size() - 1)), c.end());
+    return c[std::size_t(q * double(c.size() - 1))];
+  };
+  const float h_lo = -floor.d, h_hi = percentile(up, 0.995);
+  for (const Eigen::Vector3f& d : {a0, Eigen::Vector3f(-a0), a1, Eigen::Vector3f(-a1)}) {
+    float cam_max = -1e30f;
+    for (const auto& c : centers) cam_max = std::max(cam_max, d.dot(c));
+    // Skirting boards stand proud of the wall along its foot: points that low are left out.
+    auto above_skirting = [&](const ScenePoint& p) { return up.dot(p.X) - h_lo > skirting; };
+    std::vector<float> c;
+    for (const auto& p : pts)
+      if (p.precise && p.n.dot(-d) > cos15 && d.dot(p.X) > cam_max && above_skirting(p)) c.push_back(d.dot(p.X));
+    if (c.size() < 50) continue;
+    const float lo = cam_max, bin = thr;
+    const int nb = std::min(100000, int((*std::max_element(c.begin(), c.end()) - lo) / bin) + 3);
+    std::vector<int> hist(std::size_t(nb), 0);
+    for (float v : c) ++hist[std::size_t(int((v - lo) / bin))];
+    auto around = [&](int i) { return hist[std::size_t(i)] + (i > 0 ? hist[std::size_t(i - 1)] : 0) + (i + 1 < nb ? hist[std::size_t(i + 1)] : 0); };
+    // Nothing is seen beyond a wall (but through doors and windows): the wall is the strongest
+    // level of precise inward-facing points near the outer edge of everything seen that way.
+    std::vector<float> all;
+    for (const auto& p : pts)
+      if (above_skirting(p)) all.push_back(d.dot(p.X));
+    if (all.size() < 100) continue;
+    std::nth_element(all.begin(), all.begin() + std::ptrdiff_t(0.99 * double(all.size() - 1)), all.end());
+    const float outer = all[std::size_t(0.99 * double(all.size() - 1))];
+    int peak = -1, best = 0;
+    for (int i = std::max(0, int((outer - 5 * thr - lo) / bin)); i < nb; ++i)
+      if (around(i) > best) best = around(i), peak = i;
+    if (best < 20) peak = -1;
+    if (peak < 0) continue;
+    // The level: median of the points within two bins of the peak.
+    std::vector<float> near;
+    const float centre = lo + (float(peak) + 0.5f) * bin;
+    for (float v : c)
+      if (std::abs(v - centre) <= 2 * bin) near.push_back(v);
+    std::nth_element(near.begin(), near.begin() + std::ptrdiff_t(near.size() / 2), near.end());
+    const float level = near[near.size() / 2];
+    ScenePlane w;
+    w.n = -d;           // facing into the room
+    w.d = level;        // -d . X + level = 0
+    // Each wall's own turn about up: a vertical plane refitted (2D line through the points seen
+    // from above, Tukey weights) to the precise points near it, as the band narrows. The
+    // Manhattan yaw from noisy normals is a degree off, 7 cm over a 4 m wall.
+    for (float band : {3 * thr, 2 * thr, 2 * thr, 1.5f * thr, 1.5f * thr}) {
+      double sw = 0, mu = 0, mv = 0;
+      std::vector<std::pair<Eigen::Vector2d, double>> q;
+      for (const auto& p : pts) {
+        if (!p.precise || p.n.dot(w.n) < cos15 * 0.9f || !above_skirting(p)) continue;
+        const float r = w.n.dot(p.X) + w.d;
+        if (std::abs(r) > band) continue;
+        const double t = r / band, wt = (1 - t * t) * (1 - t * t);
+        const Eigen::Vector2d xy(a0.dot(p.X), a1.dot(p.X));
+        q.emplace_back(xy, wt);
+        sw += wt, mu += wt * xy.x(), mv += wt * xy.y();
+      }
+      if (q.size() < 30 || sw <= 0) break;
+      const Eigen::Vector2d m(mu / sw, mv / sw);
+      Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+      for (const auto& [xy, wt] : q) C += wt * (xy - m) * (xy - m).transpose();
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(C);
+      const Eigen::Vector2d n2 = es.eigenvectors().col(0);
+      Eigen::Vector3f n = (float(n2.x()) * a0 + float(n2.y()) * a1).normalized();
+      if (n.dot(w.n) < 0) n = -n;
+      w.n = n;
+      w.d = -n.dot(float(m.x()) * a0 + float(m.y()) * a1);
+    }
+    w.u = up.cross(w.n).normalized();
+    w.v = up;
+    w.support = near.size();
+    const float u_lo = std::min(percentile(w.u, 0.002), percentile(w.u, 0.998)) - 2 * thr;
+    const float u_hi = std::max(percentile(w.u, 0.002), percentile(w.u, 0.998)) + 2 * thr;
+    w.cell = cell;
+    w.u0 = u_lo;
+    w.v0 = up.dot(Eigen::Vector3f(up * h_lo)) - 2 * thr;
+    const int cols = std::max(1, int((u_hi - u_lo) / cell) + 1);
+    const int rows = std::max(1, int((h_hi - h_lo) / cell) + 3);
+    if (cols > 4000 || rows > 4000) continue;
+    w.mask = cv::Mat1b(rows, cols, std::uint8_t(255));
+    walls.push_back(std::move(w));
+  }
+  return walls;
+}
+
 }  // namespace
 
 std::vector<ScenePlane> DetectScenePlanes(const std::vector<View>& views, const std::vector<DepthNormal>& maps,
@@ -208,6 +316,21 @@ std::vector<ScenePlane> DetectScenePlanes(const std::vector<View>& views, const 
         if (!is_inlier(pts[k], best_n, best_d)) rest.push_back(k);
       set->swap(rest);
     }
+  }
+  if (opt.plane_manhattan_walls && !planes.empty()) {
+    // The largest plane is the floor when the cameras stand on its positive side, above it.
+    ScenePlane floor = planes.front();
+    std::vector<Eigen::Vector3f> centers;
+    for (const auto& v : views) centers.push_back(Center(v));
+    int above = 0;
+    for (const auto& c : centers) above += floor.n.dot(c) + floor.d > 0 ? 1 : -1;
+    if (above < 0) floor.n = -floor.n, floor.d = -floor.d;
+    const float cos15 = std::cos(15.0f * float(M_PI) / 180.0f);
+    std::vector<ScenePlane> kept;
+    for (auto& p : planes)
+      if (std::abs(p.n.dot(floor.n)) > cos15) kept.push_back(std::move(p));  // horizontal ones
+    for (auto& w : ManhattanWalls(pts, centers, floor, thr, float(opt.plane_cell) * scale, 0.06f * scale)) kept.push_back(std::move(w));
+    planes.swap(kept);
   }
   return planes;
 }
