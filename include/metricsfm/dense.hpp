@@ -105,7 +105,7 @@ struct MvsOptions {
   double plane_free_space = 0.02;       // relative depth by which a source seeing behind vetoes
   double plane_uniform_std = 0.01;      // window std (grey 0..1) below which brightness is compared
   double plane_max_brightness_difference = 0.02;
-  double plane_min_ncc = 0.5;
+  double plane_min_ncc = 2;             // > 1: textured windows keep PatchMatch's verdict
   int plane_min_views = 2;              // source views that must look the same
   int threads = 0;              // 0 = all cores
   unsigned seed = 1;            // random initialisation (deterministic per image)

@@ -43,7 +43,11 @@ std::string StageFingerprint(const Workspace& ws, const fs::path& images, const 
     << m.max_image_size << "," << m.max_image_scale << "," << m.num_sources << "," << m.best_sources << "," << m.window_radius << ","
     << m.window_step << "," << m.iterations << "," << m.min_triangulation_angle_deg << "," << m.max_cost << ","
     << m.min_texture << "," << m.min_consistent << "," << m.max_reprojection_px << "," << m.max_relative_depth << ","
-    << m.seed << "|" << fu.min_num_pixels << "," << fu.max_reproj_error << "," << fu.max_depth_error << ","
+    << m.seed << "|" << m.plane_fill << "," << m.max_planes << "," << m.plane_min_share << "," << m.plane_fit_max_cost
+    << "," << m.plane_inlier_distance << "," << m.plane_max_normal_deg << "," << m.plane_cell << "," << m.plane_close
+    << "," << m.plane_ransac_iterations << "," << m.plane_manhattan_walls << "," << m.plane_max_incidence_deg << ","
+    << m.plane_free_space << "," << m.plane_uniform_std << "," << m.plane_max_brightness_difference << ","
+    << m.plane_min_ncc << "," << m.plane_min_views << "|" << fu.min_num_pixels << "," << fu.max_reproj_error << "," << fu.max_depth_error << ","
     << fu.max_normal_error;
   return Fingerprint(s.str());
 }
@@ -156,6 +160,8 @@ DenseSummary ReconstructDense(const DenseOptions& opt, Workspace& ws) {
                            {"undistort_seconds", summary.undistort_seconds},
                            {"stereo_seconds", summary.stereo_seconds},
                            {"fusion_seconds", summary.fusion_seconds},
+                           {"scene_planes", double(summary.mvs.scene_planes)},
+                           {"plane_filled_pixels", double(summary.mvs.plane_filled)},
                            {"colmap_backend", use_colmap ? 1.0 : 0.0}});
   ws.MarkStageDone("dense", fp);
   return summary;

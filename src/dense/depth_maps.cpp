@@ -2,9 +2,6 @@
 // threads (one image per thread: no sharing inside a view's PatchMatch, and the load balances
 // over dozens of images), written in COLMAP's format and names.
 #include <atomic>
-#include <cstdio>
-#include <cstdlib>
-#include <opencv2/imgproc.hpp>
 #include <chrono>
 #include <exception>
 #include <fstream>
@@ -106,10 +103,6 @@ MvsSummary ComputeDepthMaps(const fs::path& dense_dir, const MvsOptions& opt) {
     t0 = std::chrono::steady_clock::now();
     const std::vector<dense::ScenePlane> planes = dense::DetectScenePlanes(views, geometric, opt);
     summary.scene_planes = planes.size();
-    if (std::getenv("MFM_DEBUG_PLANES"))
-      for (const auto& p : planes)
-        std::fprintf(stderr, "plane n=(%.3f %.3f %.3f) d=%.3f support=%zu cells=%d of %dx%d\n", p.n.x(), p.n.y(),
-                     p.n.z(), p.d, p.support, cv::countNonZero(p.mask), p.mask.cols, p.mask.rows);
     std::vector<std::size_t> filled(std::size_t(n), 0);
     Progress progress("dense: planes", std::size_t(n));
     ParallelFor(n, threads, [&](int i) {

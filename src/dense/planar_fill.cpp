@@ -1,23 +1,32 @@
-// Scene planes for weak texture. Painted walls and ceilings give NCC windows nothing but sensor
-// noise, so PatchMatch's depths there are scattered and the geometric filter rightly drops them.
-// Their few kept depths, and the kept depths of everything flush with them (skirting boards,
-// posters, sockets, corners), are nevertheless plenty to fit the plane itself: one least-squares
-// plane over thousands of noisy points is far more precise than any one of them.
+// Scene planes for weak texture. Painted walls give NCC windows nothing but sensor noise, so
+// PatchMatch's depths there scatter by a percent of the depth and the geometric filter rightly
+// drops most of them: at the working size the walls, a third of a room's visible surface, come
+// out 15-17 % covered. What is precise on and around them (edges, sockets, posters, corners, the
+// floor) is enough to place the walls themselves, and the planes then give depths to the empty
+// pixels on them that the other views confirm.
 //
-// DetectScenePlanes: points from every view's filtered map, sequential RANSAC with normal
-// agreement, each plane bounded by the cells its inliers occupy, gaps closed.
+// DetectScenePlanes: points from every view's filtered map; "precise" ones matched at a low
+// PatchMatch cost. Sequential RANSAC over the precise points (normals agreeing, a Tukey refit)
+// finds the large planes, each bounded by the cells its points occupy, gaps closed. With
+// plane_manhattan_walls (default) only the horizontal ones are kept (floor, table tops: their
+// texture makes them exact) and the walls come from a Manhattan layout instead (ManhattanWalls):
+// vertical, at the yaw where the precise vertical points pile up sharpest, each at the outermost
+// level beyond the cameras whose precise inward-facing points cover at least half as much of the
+// wall as the best level does. RANSAC's own walls were a degree off, pulled by the furniture that
+// stands against them and by the walls' noisy depths.
 // FillFromScenePlanes: an empty pixel whose ray meets a plane where it is gets that depth
 // when (1) no source view sees through the point (a kept depth behind it: free space, e.g. a
-// door opening, or a plane's closed gap that is not there), trying the next plane along the ray
-// when one does, and (2) the window warped by the plane into at least `plane_min_views` source
-// views where the point is not occluded looks the same: NCC for texture, equal mean brightness
-// for the uniform windows the walls are made of.
+// door opening), trying the next plane along the ray when one does, and (2) the window warped by
+// the plane into at least `plane_min_views` source views where the point is not occluded looks
+// the same: NCC for texture, equal mean brightness for the uniform windows walls are made of.
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
+#include <map>
 #include <random>
+#include <set>
+#include <unordered_map>
 
 #include <Eigen/Eigenvalues>
 
@@ -100,10 +109,10 @@ float NearestDepth(const DenseMap& d, float x, float y) {
   return d.at(r, c);
 }
 
-// Manhattan walls: vertical planes perpendicular to the floor and to each other, each placed at
-// the outermost substantial level of the precise points facing into the room, beyond every
-// camera. Their kept depths on weak texture are too noisy to fit, but their edges, sockets,
-// posters and corners are precise. Each wall is bounded by the room's extent.
+// Manhattan walls: vertical planes perpendicular to the floor and to each other, one per
+// direction that has a wall beyond every camera, bounded by the room's extent (0.2-99.8 % of the
+// points along it, floor to the 99.5 % height). Skirting boards (up to `skirting` above the
+// floor) stand proud of the wall and are left out of the placement.
 std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const std::vector<Eigen::Vector3f>& centers,
                                        const ScenePlane& floor, float thr, float cell, float skirting) {
   std::vector<ScenePlane> walls;
@@ -117,7 +126,31 @@ std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const
     c4 += std::cos(4 * th), s4 += std::sin(4 * th);
   }
   if (c4 == 0 && s4 == 0) return walls;
-  const float yaw = float(std::atan2(s4, c4) / 4);
+  // The normals' yaw is a degree or two off (PatchMatch normals are noisy): refined to the yaw at
+  // which the precise vertical points' positions along both axes pile up sharpest (walls and
+  // the furniture aligned with them become thin peaks).
+  float yaw = float(std::atan2(s4, c4) / 4);
+  {
+    std::vector<Eigen::Vector2f> xy;
+    for (const auto& p : pts)
+      if (p.precise && std::abs(p.n.dot(up)) < sin15) xy.emplace_back(e1.dot(p.X), e2.dot(p.X));
+    float best_yaw = yaw;
+    double best_sharp = -1;
+    const float step = 0.05f * float(M_PI) / 180.0f;
+    for (int k = -60; k <= 60; ++k) {
+      const float y = yaw + float(k) * step, cy = std::cos(y), sy = std::sin(y);
+      std::unordered_map<long long, int> h;
+      for (const auto& q : xy) {
+        const float u = cy * q.x() + sy * q.y(), v = -sy * q.x() + cy * q.y();
+        ++h[(long long)std::floor(u / thr) * 2];
+        ++h[(long long)std::floor(v / thr) * 2 + 1];
+      }
+      double sharp = 0;
+      for (const auto& [key, n] : h) sharp += double(n) * double(n);
+      if (sharp > best_sharp) best_sharp = sharp, best_yaw = y;
+    }
+    yaw = best_yaw;
+  }
   const Eigen::Vector3f a0 = std::cos(yaw) * e1 + std::sin(yaw) * e2, a1 = up.cross(a0);
   // Room extent: percentiles of all points along the axes and up.
   auto percentile = [&](const Eigen::Vector3f& axis, double q) {
@@ -150,10 +183,36 @@ std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const
     if (all.size() < 100) continue;
     std::nth_element(all.begin(), all.begin() + std::ptrdiff_t(0.99 * double(all.size() - 1)), all.end());
     const float outer = all[std::size_t(0.99 * double(all.size() - 1))];
-    int peak = -1, best = 0;
-    for (int i = std::max(0, int((outer - 5 * thr - lo) / bin)); i < nb; ++i)
-      if (around(i) > best) best = around(i), peak = i;
-    if (best < 20) peak = -1;
+    // Of the levels near that edge, the wall's is the one whose points spread over the most of
+    // it (edges, sockets, posters, corners all over the wall); furniture against the wall is
+    // local, stray points beyond it sparse.
+    const Eigen::Vector3f along = up.cross(d).normalized();
+    const float area_cell = 12 * cell;
+    int peak = -1;
+    std::size_t best = 0;
+    const int i_lo = std::max(0, int((outer - 8 * thr - lo) / bin)), i_hi = std::min(nb, int((outer + 4 * thr - lo) / bin) + 1);
+    std::vector<std::size_t> coverage(std::size_t(std::max(0, i_hi - i_lo)), 0);
+    for (int i = i_lo; i < i_hi; ++i) {
+      const float centre = lo + (float(i) + 0.5f) * bin;
+      std::set<std::pair<int, int>> cells;
+      std::map<std::pair<int, int>, int> count;
+      for (const auto& p : pts) {
+        if (!p.precise || p.n.dot(-d) < cos15 || !above_skirting(p)) continue;
+        if (std::abs(d.dot(p.X) - centre) > 1.5f * bin) continue;
+        const std::pair<int, int> key(int(std::floor(along.dot(p.X) / area_cell)), int(std::floor(up.dot(p.X) / area_cell)));
+        if (++count[key] == 2) cells.insert(key);
+      }
+      coverage[std::size_t(i - i_lo)] = cells.size();
+      best = std::max(best, cells.size());
+    }
+    // The outermost level covering at least half as much as the best one: things standing
+    // flush against the wall (frames, boards) cover a lot of it a few centimetres in front.
+    for (int i = i_hi - 1; i >= i_lo; --i)
+      if (coverage[std::size_t(i - i_lo)] * 2 >= best) {
+        peak = i;
+        break;
+      }
+    if (best < 3) peak = -1;
     if (peak < 0) continue;
     // The level: median of the points within two bins of the peak.
     std::vector<float> near;
@@ -341,10 +400,6 @@ std::size_t FillFromScenePlanes(const std::vector<View>& views, const std::vecto
   const View& ref = views[std::size_t(ref_index)];
   const DepthNormal& kept = maps[std::size_t(ref_index)];
   out = kept;
-  if (std::getenv("MFM_ONLY_FILLED")) {
-    std::fill(out.depth.data.begin(), out.depth.data.end(), 0.0f);
-    out.valid = 0;
-  }
   if (planes.empty()) return 0;
   const Eigen::Vector3f C = Center(ref);
   struct Src {

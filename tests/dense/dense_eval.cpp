@@ -1,8 +1,5 @@
 #include "dense_eval.hpp"
 
-#include <cstdio>
-#include <cstdlib>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -105,7 +102,6 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
     return nz > 0.9f ? 0 : nz < -0.9f ? 2 : 1;
   };
   std::size_t kind_fused[4] = {0, 0, 0, 0}, kind_in2[4] = {0, 0, 0, 0};
-  FILE* dump = std::getenv("MFM_DUMP_ERRORS") ? std::fopen(std::getenv("MFM_DUMP_ERRORS"), "w") : nullptr;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     float best = 1e9f;
     std::int64_t nearest = -1;
@@ -127,17 +123,8 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
       const int kind = kind_of(std::size_t(nearest));
       ++kind_fused[kind];
       kind_in2[kind] += best <= 0.02f;
-      if (dump) {
-        const Eigen::Vector3f& q = scan.positions[std::size_t(nearest)];
-        const Eigen::Vector3f n = scan.has_normals() ? scan.normals[std::size_t(nearest)] : Eigen::Vector3f::Zero();
-        const Eigen::Vector3f fn = sR * fused.normals[i] ;
-        std::fprintf(dump, "%.4f %.4f %.4f %.3f %.3f %.3f %.3f %.3f %.3f %.4f %.4f %d\n", pts[i].x(), pts[i].y(), pts[i].z(),
-                     n.x(), n.y(), n.z(), fn.normalized().x(), fn.normalized().y(), fn.normalized().z(), best,
-                     n.dot(pts[i] - q), kind);
-      }
     }
   }
-  if (dump) std::fclose(dump);
   double* acc[4] = {&score.within_2cm_floor, &score.within_2cm_walls, &score.within_2cm_ceiling,
                     &score.within_2cm_furniture};
   for (int i = 0; i < 4; ++i)

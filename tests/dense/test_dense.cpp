@@ -215,15 +215,19 @@ TEST(Dense, CpuStereoOnAReconstructedRoomMeetsTheAccuracyTargets) {
   std::printf("dense test room: %s\n", score.Text().c_str());
   EXPECT_GE(score.within_2cm, 0.85) << score.Text();
   EXPECT_GE(score.within_5cm, 0.95) << score.Text();
-  // Below the 70 % (faint plaster walls are the gap; docs/dense.md): guards against
-  // losing what we have.
-  EXPECT_GE(score.completeness_5cm, 0.55) << score.Text();
+  // The 70 %: the plaster walls, a third of what the cameras see, come from the scene
+  // planes (without them: 60 %, walls 15 %).
+  EXPECT_GE(score.completeness_5cm, 0.70) << score.Text();
+  EXPECT_GE(score.completeness_walls, 0.60) << score.Text();
+  EXPECT_GE(s.mvs.scene_planes, 4u);
+  EXPECT_GT(s.mvs.plane_filled, 0u);
   {
     std::ifstream report(ws.report());
     const auto j = nlohmann::json::parse(report);
     ASSERT_TRUE(j["stages"].contains("dense"));
     EXPECT_EQ(j["stages"]["dense"]["fused_points"].get<double>(), double(s.fused_points));
     EXPECT_EQ(j["stages"]["dense"]["images"].get<double>(), double(s.images));
+    EXPECT_EQ(j["stages"]["dense"]["plane_filled_pixels"].get<double>(), double(s.mvs.plane_filled));
   }
 
   // Same inputs: skipped, untouched.
