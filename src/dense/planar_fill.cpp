@@ -172,11 +172,8 @@ std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const
     if (c.size() < 50) continue;
     const float lo = cam_max, bin = thr;
     const int nb = std::min(100000, int((*std::max_element(c.begin(), c.end()) - lo) / bin) + 3);
-    std::vector<int> hist(std::size_t(nb), 0);
-    for (float v : c) ++hist[std::size_t(int((v - lo) / bin))];
-    auto around = [&](int i) { return hist[std::size_t(i)] + (i > 0 ? hist[std::size_t(i - 1)] : 0) + (i + 1 < nb ? hist[std::size_t(i + 1)] : 0); };
-    // Nothing is seen beyond a wall (but through doors and windows): the wall is the strongest
-    // level of precise inward-facing points near the outer edge of everything seen that way.
+    // Nothing is seen beyond a wall (but through doors and windows): its level is near the outer
+    // edge (99 %) of everything seen that way.
     std::vector<float> all;
     for (const auto& p : pts)
       if (above_skirting(p)) all.push_back(d.dot(p.X));
@@ -224,9 +221,8 @@ std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const
     ScenePlane w;
     w.n = -d;           // facing into the room
     w.d = level;        // -d . X + level = 0
-    // Each wall's own turn about up: a vertical plane refitted (2D line through the points seen
-    // from above, Tukey weights) to the precise points near it, as the band narrows. The
-    // Manhattan yaw from noisy normals is a degree off, 7 cm over a 4 m wall.
+    // Each wall's own turn about up and level: a vertical plane refitted (a 2D line through the
+    // points seen from above, Tukey weights) to the precise points near it, as the band narrows.
     for (float band : {3 * thr, 2 * thr, 2 * thr, 1.5f * thr, 1.5f * thr}) {
       double sw = 0, mu = 0, mv = 0;
       std::vector<std::pair<Eigen::Vector2d, double>> q;
@@ -257,7 +253,7 @@ std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const
     const float u_hi = std::max(percentile(w.u, 0.002), percentile(w.u, 0.998)) + 2 * thr;
     w.cell = cell;
     w.u0 = u_lo;
-    w.v0 = up.dot(Eigen::Vector3f(up * h_lo)) - 2 * thr;
+    w.v0 = h_lo - 2 * thr;
     const int cols = std::max(1, int((u_hi - u_lo) / cell) + 1);
     const int rows = std::max(1, int((h_hi - h_lo) / cell) + 3);
     if (cols > 4000 || rows > 4000) continue;

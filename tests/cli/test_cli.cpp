@@ -174,8 +174,8 @@ TEST(Cli, StrechaFountainIsRefusedAndTheAlignedModelWritten) {
 // Issue #6's real-data figure: the 17 TUM fr3 frames end to end, scored against the motion capture.
 // The plain floor under the desks reconstructs sparsely (about 1 % of the cloud): the scale stage
 // takes it as the floor because the cameras stand 1.66 m above it at the desks' scale. The whole
-// pipeline is deterministic (one fusion thread), so this is one figure, not one draw: +2.21 % (dense
-// working size 410 px, fusion 0.5 %; +1.29 % at 400 px / 1 %).
+// pipeline is deterministic (one fusion thread), so this is one figure, not one draw: +1.89 % (dense
+// working size 410 px, fusion 0.5 %, scene planes; +1.29 % at 400 px / 1 %).
 TEST(Cli, TumFramesEndToEndWithinThreePercentOfTheMotionCapture) {
   METRICSFM_REQUIRE_COLMAP();
   METRICSFM_REQUIRE_SHARED_DATA(tum, "tum_fr3_long_office");
