@@ -22,6 +22,7 @@ struct View {
   Eigen::Vector3f t;
   float depth_min = 0, depth_max = 0;  // from the sparse points it sees
   std::vector<int> sources;            // indices of its source views, best first
+  Eigen::Vector3f Center() const { return -(R.transpose() * t); }
 };
 
 // Loads <dense>/sparse and <dense>/images (grey, resized so the longer side is at most
@@ -55,6 +56,8 @@ struct ScenePlane {
     return mask(int(b), int(a)) != 0;
   }
 };
+// The scene's large planes from the filtered maps (scene_planes.cpp): floor and table tops by
+// RANSAC over the precisely matched points, walls from a Manhattan layout.
 std::vector<ScenePlane> DetectScenePlanes(const std::vector<View>& views, const std::vector<DepthNormal>& maps,
                                           const MvsOptions& options);
 
