@@ -6,8 +6,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "../segment/planes.hpp"
 #include "metricsfm/align.hpp"
@@ -151,6 +149,18 @@ Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const planes::
   return up;
 }
 
+// The plane analysis's options from the alignment's, at the given voxel factor.
+planes::AnalysisOptions AnalysisOptionsOf(const AlignOptions& opt, double voxel_factor) {
+  planes::AnalysisOptions ao;
+  ao.k_neighbors = opt.k_neighbors;
+  ao.voxel_factor = voxel_factor;
+  ao.smoothness_deg = opt.smoothness_deg;
+  ao.curvature = opt.curvature;
+  ao.min_region_voxels = opt.min_region_voxels;
+  ao.threads = opt.threads;
+  return ao;
+}
+
 // A floor the alignment's coarse voxels missed. A plain floor seen in parts under desks
 // reconstructs sparsely, and in a denser cloud (finer depth maps) its few points fall into too
 // few of the coarse voxels to form regions, so the lowest large support is a desk top with much
@@ -169,13 +179,7 @@ FinerFloor FloorBelowSupport(const PointCloud& cloud, const Eigen::Vector3d& u, 
   for (const auto& p : cloud.positions)
     if (p.allFinite() && u.dot(p.cast<double>()) < support_h - tol) below.push_back(p);
   if (below.size() < static_cast<std::size_t>(std::max(200, opt.k_neighbors + 1))) return out;
-  planes::AnalysisOptions ao;
-  ao.k_neighbors = opt.k_neighbors;
-  ao.voxel_factor = opt.finer_floor_voxel_factor;
-  ao.smoothness_deg = opt.smoothness_deg;
-  ao.curvature = opt.curvature;
-  ao.min_region_voxels = opt.min_region_voxels;
-  ao.threads = opt.threads;
+  const planes::AnalysisOptions ao = AnalysisOptionsOf(opt, opt.finer_floor_voxel_factor);
   planes::Analysis a;
   try {
     a = planes::Analyse(below, ao, "points below the lowest support");
@@ -245,13 +249,7 @@ PointCloud ApplyAlignment(const PointCloud& cloud, const Alignment& al) {
 Alignment EstimateAlignment(const PointCloud& cloud, const Reconstruction* cameras, const AlignOptions& opt,
                             const std::string& source) {
   cloud.Validate(source);
-  planes::AnalysisOptions ao;
-  ao.k_neighbors = opt.k_neighbors;
-  ao.voxel_factor = opt.voxel_factor;
-  ao.smoothness_deg = opt.smoothness_deg;
-  ao.curvature = opt.curvature;
-  ao.min_region_voxels = opt.min_region_voxels;
-  ao.threads = opt.threads;
+  const planes::AnalysisOptions ao = AnalysisOptionsOf(opt, opt.voxel_factor);
   planes::Analysis a = planes::Analyse(cloud.positions, ao, source);
   // Sparse or noisy input (a sparse model's points3D): few voxels or little of them on planes.
   // Then finer voxels and more tolerant region growing, still all relative to the cloud.

@@ -49,7 +49,6 @@ struct ScenePlane {
   float d = 0;
   float u0 = 0, v0 = 0, cell = 1;
   cv::Mat1b mask;
-  std::size_t support = 0;  // inlier points (of the sampled ones)
   bool Covers(const Eigen::Vector3f& X) const {
     const float a = (u.dot(X) - u0) / cell, b = (v.dot(X) - v0) / cell;
     if (!(a >= 0 && b >= 0 && a < float(mask.cols) && b < float(mask.rows))) return false;

@@ -61,6 +61,7 @@ std::size_t FillFromScenePlanes(const std::vector<View>& views, const std::vecto
   const float free_rel = float(opt.plane_free_space);
   const float cos_grazing = float(std::cos(opt.plane_max_incidence_deg * M_PI / 180.0));
   const int nsamp = (2 * half + 1) * (2 * half + 1);
+  const float tex = float(opt.plane_uniform_std);
   std::vector<float> rv(static_cast<std::size_t>(nsamp));
   std::vector<std::pair<float, int>> hits;
   std::size_t filled = 0;
@@ -68,6 +69,17 @@ std::size_t FillFromScenePlanes(const std::vector<View>& views, const std::vecto
   for (int row = margin; row < ref.height - margin; ++row)
     for (int col = margin; col < ref.width - margin; ++col) {
       if (kept.depth.at(row, col) > 0) continue;
+      // Reference window, the same whichever plane is tried.
+      float rsum = 0, rsum2 = 0;
+      for (int dy = -half, k = 0; dy <= half; ++dy)
+        for (int dx = -half; dx <= half; ++dx, ++k) {
+          rv[std::size_t(k)] = ref.gray.at<float>(row + dy * step, col + dx * step);
+          rsum += rv[std::size_t(k)];
+          rsum2 += rv[std::size_t(k)] * rv[std::size_t(k)];
+        }
+      const float rmean = rsum / float(nsamp);
+      const float rstd = std::sqrt(std::max(0.0f, rsum2 / float(nsamp) - rmean * rmean));
+      if (rstd >= tex && opt.plane_min_ncc > 1) continue;  // textured: PatchMatch's verdict stands
       const Eigen::Vector3f ray_c = ref.Kinv * Eigen::Vector3f(float(col), float(row), 1.0f);
       const Eigen::Vector3f ray_w = ref.R.transpose() * ray_c;
       hits.clear();
@@ -90,16 +102,6 @@ std::size_t FillFromScenePlanes(const std::vector<View>& views, const std::vecto
         const Eigen::Vector3f X = z * ray_c;
         bool seen_through = false;
         int agree = 0;
-        // Reference window.
-        float rsum = 0, rsum2 = 0;
-        for (int dy = -half, k = 0; dy <= half; ++dy)
-          for (int dx = -half; dx <= half; ++dx, ++k) {
-            rv[std::size_t(k)] = ref.gray.at<float>(row + dy * step, col + dx * step);
-            rsum += rv[std::size_t(k)];
-            rsum2 += rv[std::size_t(k)] * rv[std::size_t(k)];
-          }
-        const float rmean = rsum / float(nsamp);
-        const float rstd = std::sqrt(std::max(0.0f, rsum2 / float(nsamp) - rmean * rmean));
         for (const Src& s : srcs) {
           const Eigen::Vector3f Xs = s.R * X + s.t;
           if (Xs.z() <= 0) continue;
@@ -135,7 +137,6 @@ std::size_t FillFromScenePlanes(const std::vector<View>& views, const std::vecto
           if (!inside) continue;
           const float smean = ssum / float(nsamp);
           const float sstd = std::sqrt(std::max(0.0f, ssum2 / float(nsamp) - smean * smean));
-          const float tex = float(opt.plane_uniform_std);
           bool same = false;
           if (rstd < tex && sstd < tex) {
             same = std::abs(smean - rmean) < float(opt.plane_max_brightness_difference);

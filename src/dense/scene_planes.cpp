@@ -30,7 +30,6 @@
 namespace metricsfm::dense {
 namespace {
 
-
 struct ScenePoint {
   Eigen::Vector3f X, n;  // world position and unit normal
   bool precise;          // matched with a low cost: texture, not a weakly textured wall's noise
@@ -222,7 +221,6 @@ std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const
     }
     w.u = up.cross(w.n).normalized();
     w.v = up;
-    w.support = near.size();
     const float u_lo = std::min(percentile(w.u, 0.002), percentile(w.u, 0.998)) - 2 * thr;
     const float u_hi = std::max(percentile(w.u, 0.002), percentile(w.u, 0.998)) + 2 * thr;
     w.cell = cell;
@@ -308,16 +306,15 @@ std::vector<ScenePlane> DetectScenePlanes(const std::vector<View>& views, const 
     RobustRefit(pts, remaining, thr, cos_normal, best_n, best_d);
     std::size_t support = 0;
     for (std::size_t k : remaining) support += is_inlier(pts[k], best_n, best_d);
+    if (support < min_support) break;
     std::vector<std::size_t> inliers;
     for (std::size_t k : all_remaining)
       if (is_inlier(pts[k], best_n, best_d)) inliers.push_back(k);
-    if (support < min_support) break;
     ScenePlane plane;
     plane.n = best_n;
     plane.d = best_d;
     plane.u = best_n.unitOrthogonal();
     plane.v = best_n.cross(plane.u);
-    plane.support = support;
     // Where the plane is: cells holding inliers, gaps up to plane_close (relative) closed, so a
     // wall's sparse kept depths cover the wall but two table tops at one height stay apart.
     float umin = 1e30f, vmin = 1e30f, umax = -1e30f, vmax = -1e30f;
