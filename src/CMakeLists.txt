@@ -1,9 +1,10 @@
 # One static library per stage; the metricsfm program links them and adds no algorithms.
-metricsfm_add_stage(common SOURCES common/error.cpp common/progress.cpp common/similarity.cpp DEPS Eigen3::Eigen)
+metricsfm_add_stage(common SOURCES common/error.cpp common/progress.cpp common/similarity.cpp common/threads.cpp
+  DEPS Eigen3::Eigen Threads::Threads)
 
 metricsfm_add_stage(io
   SOURCES io/atomic_file.cpp io/camera_models.cpp io/reconstruction.cpp io/model_binary.cpp
-          io/model_text.cpp io/database.cpp io/ply.cpp io/point_cloud.cpp io/pcd.cpp io/pcd_read.cpp io/workspace.cpp
+          io/model_text.cpp io/database.cpp io/json.cpp io/ply.cpp io/point_cloud.cpp io/pcd.cpp io/pcd_read.cpp io/workspace.cpp
   DEPS metricsfm_common Eigen3::Eigen SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # PCL is only needed by pcd.cpp; keep its include paths off the rest of the tree.
 target_include_directories(metricsfm_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
