@@ -12,15 +12,7 @@ WS=${METRICSFM_DEMO_WORKSPACE:-demo-workspace}
 
 if [ ! -f "$SCENE/truth.json" ]; then
   echo "demo: generating the demo scene into $SCENE/ (synthetic room, seed 1)"
-  set +e
   "$BIN" synth --out "$SCENE" --seed 1 --preset demo
-  rc=$?
-  set -e
-  if [ $rc -eq 6 ]; then
-    echo "demo: the synthetic scene generator is not built yet; nothing more to run"
-    exit 0
-  fi
-  [ $rc -eq 0 ] || exit $rc
 fi
 
 echo "demo: metricsfm run --images $SCENE/images --workspace $WS"

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "metricsfm/similarity.hpp"
+
 namespace metricsfm {
 
 struct Alignment {
@@ -35,6 +37,13 @@ struct Alignment {
   Eigen::Vector3d Apply(const Eigen::Vector3d& p) const {
     return rotation * p - Eigen::Vector3d(0, 0, floor_offset);
   }
+  // The same as a similarity (scale 1).
+  Similarity AsSimilarity() const {
+    Similarity s;
+    s.rotation = rotation;
+    s.translation = Eigen::Vector3d(0, 0, -floor_offset);
+    return s;
+  }
 };
 
 }  // namespace metricsfm
@@ -42,6 +51,7 @@ struct Alignment {
 #include <optional>
 
 #include "metricsfm/io/point_cloud.hpp"
+#include "metricsfm/options.hpp"
 #include "metricsfm/segment.hpp"
 
 namespace metricsfm {
@@ -57,6 +67,9 @@ struct VerticalLinesOptions {
   int min_images = 3;
   double min_conditioning = 0.02; // of the information about up's two tilt angles
   int threads = 0;                // 0: all cores
+
+  void Check() const;             // kUsage naming the option
+  OptionList ToList() const;      // what changes the output (not threads)
 };
 
 struct VerticalLines {
@@ -96,6 +109,9 @@ struct AlignOptions {
   // enough of them agree (UpFromVerticalLines), else from the cameras and planes as before.
   std::filesystem::path images;
   VerticalLinesOptions lines;
+
+  void Check() const;             // kUsage naming the option
+  OptionList ToList() const;      // what changes the output (not threads)
 };
 
 // Up direction and floor of `cloud` (model units, any scale). With `cameras` (a COLMAP model of
@@ -127,11 +143,9 @@ struct AlignedScene {
 };
 
 // The stage's top-level entry (what `metricsfm align` runs): EstimateAlignment, ApplyAlignment,
-// SegmentPlanes (ceiling searched above the highest camera), with progress on stderr. Write the
-// result with WriteAlignedScene. Errors as EstimateAlignment.
+// SegmentPlanes (ceiling searched above the highest camera), with progress on stderr. The pipeline
+// writes the result (WriteAlignedScene). Errors as EstimateAlignment.
 AlignedScene AlignAndSegment(const PointCloud& cloud, const Reconstruction* cameras, const AlignOptions& align_options,
                              const SegmentOptions& segment_options, const std::string& source);
-// WriteAlignedOutputs(dir, scene.alignment, scene.cloud, scene.segmentation).
-void WriteAlignedScene(const std::filesystem::path& dir, const AlignedScene& scene);
 
 }  // namespace metricsfm

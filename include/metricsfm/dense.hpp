@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "metricsfm/io/workspace.hpp"
+#include "metricsfm/options.hpp"
 
 namespace metricsfm {
 
@@ -109,6 +109,9 @@ struct MvsOptions {
   int plane_min_views = 2;              // source views that must look the same
   int threads = 0;              // 0 = all cores
   unsigned seed = 1;            // random initialisation (deterministic per image)
+
+  void Check() const;           // kUsage naming the option
+  OptionList ToList() const;    // what changes the output (not threads)
 };
 
 struct MvsSummary {
@@ -125,44 +128,14 @@ struct MvsSummary {
 // fusion.cfg listing every image. Throws kBadInput for a missing or unreadable workspace.
 MvsSummary ComputeDepthMaps(const std::filesystem::path& dense_dir, const MvsOptions& options);
 
-// ---------------------------------------------------------------------------------------------
-// The stage.
-enum class DenseBackend { kAuto, kCpu, kColmap };  // auto: COLMAP's when it has CUDA, else ours
-
 struct FusionOptions {          // passed to `colmap stereo_fusion` as --StereoFusion.*
   int min_num_pixels = 3;
   double max_reproj_error = 2;
   double max_depth_error = 0.005;
   double max_normal_error = 45;  // degrees; our normals are noisier than COLMAP's
-};
 
-struct DenseOptions {
-  DenseBackend backend = DenseBackend::kAuto;
-  std::filesystem::path images;   // the sparse stage's image folder; empty = read WS/ingest.json
-  int undistort_max_image_size = 0;  // image_undistorter --max_image_size (0 = full size)
-  int colmap_max_image_size = 800;   // patch_match_stereo --PatchMatchStereo.max_image_size
-  MvsOptions mvs;
-  FusionOptions fusion;
-  bool force = false;             // redo even when the outputs exist for the same inputs
-  int threads = 0;
-  std::string colmap;             // explicit binary, else $METRICSFM_COLMAP, else PATH
-  bool verbose = false;
+  void Check() const;
+  OptionList ToList() const;
 };
-
-struct DenseSummary {
-  std::string backend;            // "cpu" or "colmap"
-  std::size_t images = 0, fused_points = 0;
-  double seconds = 0, undistort_seconds = 0, stereo_seconds = 0, fusion_seconds = 0;
-  MvsSummary mvs;                 // cpu backend: pixels with a depth before and after filtering
-  bool skipped = false;           // resumed: outputs existed for the same inputs and options
-};
-
-// WS/sparse/0 + images -> WS/dense (undistorted workspace, depth/normal maps) -> WS/dense/fused.ply.
-// Built in WS/dense.tmp and moved over WS/dense only when fusion produced points, so a failure
-// never destroys an earlier result. Records report.json "dense" {seconds, images, fused_points,
-// ...}. Throws kBadInput when the sparse model or the image folder is missing, kExternalTool when
-// backend kColmap is asked of a colmap without CUDA (or colmap fails), kReconstructionFailed when
-// fusion yields no points.
-DenseSummary ReconstructDense(const DenseOptions& options, Workspace& ws);
 
 }  // namespace metricsfm

@@ -14,7 +14,6 @@ enum class ErrorKind {
   kBadInput = 3,             // an input file or folder is missing, corrupt or inconsistent
   kReconstructionFailed = 4, // SfM or MVS could not produce a model from the input
   kScaleUndetermined = 5,    // the evidence cannot fix the metric scale
-  kNotBuilt = 6,             // the requested stage is not part of this build yet
   kExternalTool = 7,         // a required program (colmap) is missing or failed
   kInterrupted = 130,        // Ctrl-C (128 + SIGINT, as shells report it)
 };

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "metricsfm/options.hpp"
 #include "metricsfm/io/database.hpp"
 
 namespace metricsfm {
@@ -16,6 +17,9 @@ struct FeatureOptions {
   bool root_sift = true;        // L1-normalise and square-root (COLMAP's default L1_ROOT)
   double contrast_threshold = 0.02;  // OpenCV's default 0.04 finds few features on faint room textures
   int threads = 0;              // 0 = all cores
+
+  void Check() const;  // kUsage naming the flag (--max-features, --sift-contrast)
+  OptionList ToList() const;  // what changes the output (not threads)
 };
 
 struct FeatureJob {

@@ -7,12 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "metricsfm/options.hpp"
 #include "metricsfm/io/camera_models.hpp"
 
 namespace metricsfm {
 
 struct IngestOptions {
   bool recursive = false;
+
+  OptionList ToList() const;
 };
 
 struct InputImage {
@@ -54,6 +57,9 @@ struct VideoOptions {
   int sharpness_window = 5;     // frames considered after each trigger
   int max_frames = 400;         // cap on keyframes (evenly thinned beyond)
   int jpeg_quality = 95;
+
+  void Check() const;  // kUsage naming the option
+  OptionList ToList() const;
 };
 
 struct VideoSummary {

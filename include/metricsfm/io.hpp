@@ -6,4 +6,3 @@
 #include "metricsfm/io/database.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/io/reconstruction.hpp"
-#include "metricsfm/io/workspace.hpp"

@@ -1,6 +1,6 @@
-// The metric model (issue #6): Ceres refinement of one similarity transform from the aligned
-// frame to metres, and the stage's entry ScaleAndApply, which estimates the furniture scale
-// (metricsfm/scale.hpp), refines it and writes WS/metric/.
+// The metric model: Ceres refinement of one similarity transform from the aligned frame to
+// metres, and ComputeMetric, which estimates the furniture scale (metricsfm/scale.hpp) and
+// refines it. The pipeline's scale stage (metricsfm/pipeline/scale_stage.hpp) writes WS/metric/.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "metricsfm/align.hpp"
+#include "metricsfm/options.hpp"
 #include "metricsfm/scale.hpp"
 #include "metricsfm/similarity.hpp"
 
@@ -71,33 +72,24 @@ struct MetricOptions {
   bool refine = true;                          // Ceres refinement (off: the estimator's scale only)
   double camera_height_mean = 0;               // metres; > 0 adds a camera-height prior (hand-held: 1.45)
   int max_floor_points = 3000;
+
+  void Check() const;         // kUsage naming the option
+  OptionList ToList() const;  // the priors table's identity and every option
 };
 
 struct MetricResult {
   std::string status;                          // "ok"
   ScaleEstimate estimate;
   RefineResult refinement;
+  Similarity input_to_aligned;                 // the alignment (rotation, floor to z = 0)
+  Similarity aligned_to_metric;                // the refined similarity
   Similarity input_to_metric;                  // what transform.json's "matrix" holds
   double scale_sigma = 0;                      // absolute, metres per model unit
   double lo95 = 0, hi95 = 0;
 };
 
-// The whole scale stage: estimates the furniture scale of `inputs.scene`, refines it and writes
-// into metric_dir (created): cameras.bin, images.bin, points3D.bin (when a model is given),
-// fused.ply, segments.ply and transform.json (docs/scale.md). When the scale is undetermined it
-// writes metric_dir/transform.json with "status": "undetermined" and the "reason", the aligned
-// unscaled model into metric_dir/unscaled/ (same files, aligned frame), removes metric files of an
-// earlier run, and throws kScaleUndetermined with the reason. Progress goes to stderr.
-MetricResult ScaleAndApply(const ScaleInputs& inputs, const MetricOptions& options,
-                           const std::filesystem::path& metric_dir);
-
-// WS/aligned/ as WriteAlignedOutputs left it: alignment.json, segments.json, cloud.ply and the
-// labels from segments.ply. Throws kBadInput naming the missing or bad file.
-AlignedScene ReadAlignedScene(const std::filesystem::path& aligned_dir);
-
-// Applies `t` to a model (points, camera poses: x_cam scales with the world) or a cloud
-// (positions; normals rotated).
-Reconstruction TransformModel(const Reconstruction& model, const Similarity& t);
-PointCloud TransformCloud(const PointCloud& cloud, const Similarity& t);
+// The furniture scale of `inputs.scene`, refined (options.refine) into one similarity from the
+// input frame to metres. Throws kScaleUndetermined with the estimator's reason.
+MetricResult ComputeMetric(const ScaleInputs& inputs, const MetricOptions& options);
 
 }  // namespace metricsfm

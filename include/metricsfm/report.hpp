@@ -1,4 +1,4 @@
-// Self-contained HTML reports (issue #7): inline CSS and SVG, no scripts, no network, so a page
+// Self-contained HTML reports: inline CSS and SVG, no scripts, no network, so a page
 // opens from disk anywhere. Built from the JSON files the stages write, so a report can be
 // rebuilt at any time without rerunning anything.
 #pragma once
@@ -16,11 +16,15 @@ namespace metricsfm {
 void WriteEvalReport(const std::filesystem::path& eval_json, const std::filesystem::path& html);
 std::string RenderEvalReport(const std::string& eval_json_text, const std::string& source = "eval.json");
 
-// The run page WS/report.html from WS/report.json (stages, timings, counts, warnings),
-// WS/metric/transform.json (scale, 95 % interval, status, evidence) and WS/aligned/segments.json
-// (height histogram of horizontal surfaces with the classes chosen). Each file may be absent:
-// the page says what is missing (e.g. "scale not determined"). Returns the page's path.
-std::filesystem::path WriteRunReport(const std::filesystem::path& workspace);
-std::string RenderRunReport(const std::filesystem::path& workspace);
+// The run page (WS/report.html) from the texts of WS/report.json (stages, timings, counts,
+// warnings), WS/metric/transform.json (scale, 95 % interval, status, evidence),
+// WS/aligned/segments.json (height histogram of horizontal surfaces with the classes chosen) and
+// WS/eval/eval.json. Each may be empty (absent): the page says what is missing (e.g. "scale not
+// determined"); an unreadable one is listed among the warnings.
+struct RunReportInputs {
+  std::string workspace;  // shown on the page
+  std::string report_json, transform_json, segments_json, eval_json;
+};
+std::string RenderRunReport(const RunReportInputs& inputs);
 
 }  // namespace metricsfm

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "metricsfm/options.hpp"
 #include "metricsfm/segment.hpp"
 
 namespace metricsfm {
@@ -83,6 +84,9 @@ struct ScaleOptions {
   double min_camera_height_m = 1.0, max_camera_height_m = 2.0;
   bool use_room_priors = true;      // weak ceiling / camera height priors to rank modes
   double grid_step = 0.0005;        // in log s
+
+  void Check() const;         // kUsage naming the option
+  OptionList ToList() const;
 };
 
 struct ScaleEvidence {

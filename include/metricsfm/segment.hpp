@@ -31,6 +31,8 @@ struct PlaneSegment {
 #include <optional>
 #include <string>
 
+#include "metricsfm/options.hpp"
+
 namespace metricsfm {
 
 struct PointCloud;
@@ -51,6 +53,9 @@ struct SegmentOptions {
   // least ceiling_min_area_ratio of the largest horizontal segment's.
   double min_ceiling_height = 0.0;
   double ceiling_min_area_ratio = 0.25;
+
+  void Check() const;               // kUsage naming the option
+  OptionList ToList() const;        // what changes the output (not threads)
 };
 
 struct Segmentation {
@@ -76,14 +81,5 @@ const char* SegmentClassName(SegmentClass c);  // "horizontal", "vertical", "oth
 // fields "segment" (id or -1) and "class" (0 horizontal, 1 vertical, 2 other, -1 none).
 PointCloud SegmentsCloud(const PointCloud& aligned, const Segmentation& segmentation);
 
-// WS/aligned/: alignment.json, segments.json, segments.ply, cloud.ply (the aligned cloud).
-void WriteAlignedOutputs(const std::filesystem::path& dir, const Alignment& alignment, const PointCloud& aligned,
-                         const Segmentation& segmentation);
-// Reads alignment.json / segments.json as WriteAlignedOutputs wrote them (kBadInput on errors).
-Alignment ReadAlignmentJson(const std::filesystem::path& file);
-std::vector<PlaneSegment> ReadSegmentsJson(const std::filesystem::path& file);
-// segments.json's "ceiling_height" (nullopt when null) and "point_spacing".
-std::optional<double> ReadCeilingHeight(const std::filesystem::path& file);
-double ReadPointSpacing(const std::filesystem::path& file);
 
 }  // namespace metricsfm

@@ -515,8 +515,5 @@ AlignedScene AlignAndSegment(const PointCloud& cloud, const Reconstruction* came
   return scene;
 }
 
-void WriteAlignedScene(const std::filesystem::path& dir, const AlignedScene& scene) {
-  WriteAlignedOutputs(dir, scene.alignment, scene.cloud, scene.segmentation);
-}
 
 }  // namespace metricsfm

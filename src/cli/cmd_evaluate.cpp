@@ -7,7 +7,7 @@
 
 #include "commands.hpp"
 #include "metricsfm/error.hpp"
-#include "metricsfm/eval.hpp"
+#include "metricsfm/pipeline/evaluate_stage.hpp"
 
 namespace fs = std::filesystem;
 
@@ -88,7 +88,7 @@ void AddEvaluate(CLI::App& app, GlobalOptions& g) {
       e.reference_up = up.normalized();
     }
     e.threads = g.threads;
-    const EvalResult r = Evaluate(e);
+    const EvalResult r = RunEvaluate(e);
     PrintResult(r, r.out_dir);
   });
 }

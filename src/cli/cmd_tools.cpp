@@ -1,11 +1,11 @@
-// convert and info: the io and sfm stages on their own, for users moving files between tools.
+// convert and info: the io stage on its own, for users moving files between tools, and the colmap found.
 #include <cstdio>
 #include <filesystem>
 
 #include "commands.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
-#include "metricsfm/sfm.hpp"
+#include "metricsfm/pipeline/colmap_runner.hpp"
 
 namespace fs = std::filesystem;
 
@@ -93,8 +93,7 @@ void AddInfo(CLI::App& app, GlobalOptions& g) {
       for (const auto& f : c.fields) std::printf("field: %s (%s)\n", f.name.c_str(), PlyTypeName(f.type));
       return;
     }
-    const fs::path log_dir = g.workspace.empty() ? fs::path() : fs::path(g.workspace) / "log";
-    const ColmapRunner runner(log_dir, g.colmap);
+    const ColmapRunner runner(fs::path(), g.colmap);
     std::printf("colmap: %s\nversion: %s\ncuda: %s\n", runner.info().binary.c_str(), runner.info().version.c_str(),
                 runner.info().has_cuda ? "yes" : "no");
   });

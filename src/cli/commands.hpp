@@ -1,9 +1,12 @@
-// Subcommands of the metricsfm program. Each Add* registers its options on the app and the
-// callback that wires the stages together; no algorithm lives in src/cli.
+// Subcommands of the metricsfm program. Each Add* binds its flags to the library's option
+// structs (their defaults are the library's, shown by --help) and calls the pipeline's stage
+// controllers; no algorithm and no workspace path lives in src/cli.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <string>
+
+#include "metricsfm/pipeline/scale_stage.hpp"
 
 namespace metricsfm::cli {
 
@@ -13,19 +16,25 @@ struct GlobalOptions {
   bool verbose = false;
   bool quiet = false;
   std::string colmap;  // explicit path to the colmap binary
+
+  void Check() const { CheckThreads("--threads", threads); }
 };
 
-// Options of the scale stage, shared by `scale` and `run`.
-struct ScaleCommandOptions {
-  std::string model, cloud;  // instead of the workspace's own model and cloud
-  std::string images;        // the model's images (up from their vertical edges); "" = the workspace's
-  bool image_lines = true;   // --no-image-lines: up from the cameras and planes only
+// The flags of the align and scale stages, shared by `align`, `scale` and `run`.
+struct ScaleCommand {
+  ScaleStageOptions scale;   // scale.source also feeds the align stage
+  AlignStageOptions align;
   std::string region;        // "" = the priors table's default region
   std::string priors;        // a user's table instead of the bundled one
+  bool force = false;
+
+  // The options with the global ones and the priors table applied; checks them.
+  void Resolve(const GlobalOptions& global);
 };
-void AddScaleOptions(CLI::App* cmd, ScaleCommandOptions& options);  // also --no-image-lines
+void AddAlignFlags(CLI::App* cmd, ScaleCommand& command);   // --no-image-lines
+void AddScaleFlags(CLI::App* cmd, ScaleCommand& command);   // --no-image-lines, --region, --priors
 // align + segment -> WS/aligned, scale + refine -> WS/metric, WS/report.html; prints a summary.
-void RunScaleStages(const ScaleCommandOptions& options, const GlobalOptions& global);
+void RunAlignAndScale(ScaleCommand& command, const GlobalOptions& global, bool scale);
 
 void AddRun(CLI::App& app, GlobalOptions& global);
 void AddReconstruct(CLI::App& app, GlobalOptions& global);
@@ -35,6 +44,5 @@ void AddEvaluate(CLI::App& app, GlobalOptions& global);
 void AddSynth(CLI::App& app, GlobalOptions& global);
 void AddConvert(CLI::App& app, GlobalOptions& global);
 void AddInfo(CLI::App& app, GlobalOptions& global);
-
 
 }  // namespace metricsfm::cli

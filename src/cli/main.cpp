@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   app.fallthrough();  // global options may follow the subcommand: "metricsfm run --workspace WS"
   cli::GlobalOptions global;
   app.add_option("--workspace,-w", global.workspace, "Workspace folder (created if missing)");
-  app.add_option("--threads,-j", global.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads,-j", global.threads, "Worker threads (0 = all cores, at most 256)");
   app.add_flag("--verbose,-v", global.verbose, "Print external tools' output and more detail");
   app.add_flag("--quiet,-q", global.quiet, "No progress output")->each([](const std::string&) { Progress::SetEnabled(false); });
   app.add_option("--colmap", global.colmap, "Path to the colmap binary (default: $METRICSFM_COLMAP, then PATH)");

@@ -9,7 +9,6 @@ const char* ErrorKindName(ErrorKind kind) {
     case ErrorKind::kBadInput: return "bad input";
     case ErrorKind::kReconstructionFailed: return "reconstruction failed";
     case ErrorKind::kScaleUndetermined: return "scale undetermined";
-    case ErrorKind::kNotBuilt: return "stage not built";
     case ErrorKind::kExternalTool: return "external tool failed";
     case ErrorKind::kInterrupted: return "interrupted";
   }

@@ -13,7 +13,6 @@
 #include "metricsfm/eval.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/io/reconstruction.hpp"
-#include "metricsfm/io/workspace.hpp"
 #include "metricsfm/progress.hpp"
 #include "metricsfm/report.hpp"
 
@@ -538,16 +537,6 @@ EvalResult Evaluate(const EvalOptions& o) {
   j["seconds"] = res.seconds;
   WriteFileAtomically(out / "eval.json", [&](std::ofstream& f) { f << j.dump(1) << "\n"; }, false);
   if (o.write_report) WriteEvalReport(out / "eval.json", out / "report.html");
-  if (!o.workspace.empty() && o.out.empty()) {
-    Workspace ws(o.workspace);
-    std::vector<std::pair<std::string, double>> figures{{"seconds", res.seconds}};
-    if (std::isfinite(res.scale_error_pct)) figures.emplace_back("scale_error_pct", res.scale_error_pct);
-    if (std::isfinite(res.gravity_error_deg)) figures.emplace_back("gravity_error_deg", res.gravity_error_deg);
-    if (std::isfinite(res.gravity_error_orientations_deg))
-      figures.emplace_back("gravity_error_orientations_deg", res.gravity_error_orientations_deg);
-    if (res.has_cloud) figures.emplace_back("median_distance_m", res.dist_model_to_reference.median);
-    ws.RecordStage("evaluate", figures);
-  }
   progress.Advance();
   progress.Finish();
   return res;

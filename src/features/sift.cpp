@@ -14,6 +14,7 @@
 #include "metricsfm/error.hpp"
 #include "metricsfm/features.hpp"
 #include "metricsfm/progress.hpp"
+#include "metricsfm/threads.hpp"
 
 namespace metricsfm {
 
@@ -70,7 +71,7 @@ void ExtractSift(const std::filesystem::path& path, const FeatureOptions& opt, K
 FeatureStats ExtractFeatures(const std::vector<FeatureJob>& jobs, Database& db, const FeatureOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
   const int threads = std::max(1, std::min<int>(static_cast<int>(jobs.size()),
-                                                opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency())));
+                                                EffectiveThreads(opt.threads)));
   struct Result {
     Keypoints k;
     Descriptors d;
@@ -132,6 +133,24 @@ FeatureStats ExtractFeatures(const std::vector<FeatureJob>& jobs, Database& db, 
   progress.Finish();
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;
+}
+
+}  // namespace metricsfm
+
+namespace metricsfm {
+
+void FeatureOptions::Check() const {
+  CheckRange("--max-features", max_features, 100, 100000);
+  CheckRange("FeatureOptions.max_image_size", max_image_size, 100, 100000);
+  CheckRange("--sift-contrast", contrast_threshold, 0.001, 0.2);
+  CheckThreads("--threads", threads);
+}
+
+OptionList FeatureOptions::ToList() const {
+  OptionList l;
+  l.Add("max_features", max_features).Add("max_image_size", max_image_size).Add("root_sift", root_sift);
+  l.Add("contrast_threshold", contrast_threshold);
+  return l;
 }
 
 }  // namespace metricsfm

@@ -132,3 +132,9 @@ IngestResult IngestImages(const fs::path& dir, const IngestOptions& options) {
 }
 
 }  // namespace metricsfm
+
+namespace metricsfm {
+
+OptionList IngestOptions::ToList() const { return OptionList().Add("recursive", recursive); }
+
+}  // namespace metricsfm

@@ -141,3 +141,22 @@ VideoSummary ExtractKeyframes(const fs::path& video, const fs::path& frames_dir,
 }
 
 }  // namespace metricsfm
+
+namespace metricsfm {
+
+void VideoOptions::Check() const {
+  CheckRange("VideoOptions.min_motion", min_motion, 0.0, 1.0);
+  CheckRange("VideoOptions.min_tracked", min_tracked, 0.0, 1.0);
+  CheckRange("VideoOptions.sharpness_window", sharpness_window, 1, 1000);
+  CheckRange("VideoOptions.max_frames", max_frames, 3, 1000000);
+  CheckRange("VideoOptions.jpeg_quality", jpeg_quality, 1, 100);
+}
+
+OptionList VideoOptions::ToList() const {
+  OptionList l;
+  l.Add("min_motion", min_motion).Add("min_tracked", min_tracked).Add("sharpness_window", sharpness_window);
+  l.Add("max_frames", max_frames).Add("jpeg_quality", jpeg_quality);
+  return l;
+}
+
+}  // namespace metricsfm

@@ -28,6 +28,10 @@ void WriteJsonFile(const fs::path& file, const ordered_json& j, int indent) {
   WriteFileAtomically(file, [&](std::ofstream& out) { out << j.dump(indent) << "\n"; }, false);
 }
 
+void WriteJsonFile(const fs::path& file, const nlohmann::json& j, int indent) {
+  WriteFileAtomically(file, [&](std::ofstream& out) { out << j.dump(indent) << "\n"; }, false);
+}
+
 ordered_json MatrixToJson(const Eigen::MatrixXd& m) {
   ordered_json rows = ordered_json::array();
   for (Eigen::Index r = 0; r < m.rows(); ++r) {

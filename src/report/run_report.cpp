@@ -13,12 +13,12 @@ using json = nlohmann::ordered_json;  // keeps the stages in pipeline order
 namespace metricsfm {
 namespace {
 
-json ReadOptional(const fs::path& p, std::vector<std::string>& problems) {
-  if (!fs::exists(p)) return nullptr;
+json ParseOptional(const std::string& text, const char* name, std::vector<std::string>& problems) {
+  if (text.empty()) return nullptr;
   try {
-    return json::parse(ReadFileToString(p));
+    return json::parse(text);
   } catch (const std::exception& e) {
-    problems.push_back(p.filename().string() + " is not readable JSON: ignored");
+    problems.push_back(std::string(name) + " is not readable JSON: ignored");
     return nullptr;
   }
 }
@@ -30,15 +30,14 @@ double Get(const json& j, const char* key) {
 
 }  // namespace
 
-std::string RenderRunReport(const fs::path& ws) {
+std::string RenderRunReport(const RunReportInputs& in) {
   using namespace report;
-  if (!fs::is_directory(ws)) ThrowBadInput(ws.string(), "", "no such workspace folder");
   std::vector<std::string> problems;
-  const json rep = ReadOptional(ws / "report.json", problems);
-  const json tr = ReadOptional(ws / "metric" / "transform.json", problems);
-  const json seg = ReadOptional(ws / "aligned" / "segments.json", problems);
-  const json ev = ReadOptional(ws / "eval" / "eval.json", problems);
-  std::string b = "<h1>metricsfm run report</h1><p>Workspace: <code>" + Escape(ws.string()) + "</code></p>";
+  const json rep = ParseOptional(in.report_json, "report.json", problems);
+  const json tr = ParseOptional(in.transform_json, "transform.json", problems);
+  const json seg = ParseOptional(in.segments_json, "segments.json", problems);
+  const json ev = ParseOptional(in.eval_json, "eval.json", problems);
+  std::string b = "<h1>metricsfm run report</h1><p>Workspace: <code>" + Escape(in.workspace) + "</code></p>";
 
   // Scale first: it is what the run is for.
   b += "<h2>Metric scale</h2>";
@@ -148,11 +147,5 @@ std::string RenderRunReport(const fs::path& ws) {
   return Page("metricsfm run report", b);
 }
 
-fs::path WriteRunReport(const fs::path& ws) {
-  const std::string page = RenderRunReport(ws);
-  const fs::path out = ws / "report.html";
-  WriteFileAtomically(out, [&](std::ofstream& f) { f << page; }, false);
-  return out;
-}
 
 }  // namespace metricsfm

@@ -15,6 +15,7 @@
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/progress.hpp"
+#include "metricsfm/threads.hpp"
 
 namespace metricsfm {
 
@@ -193,7 +194,7 @@ MatchStats MatchAndVerify(Database& db, const std::vector<std::pair<std::uint32_
   std::vector<PairResult> results(pairs.size());
   std::atomic<std::size_t> next{0};
   Progress progress("matching", pairs.size());
-  const int threads = std::max(1, opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = EffectiveThreads(opt.threads);
   const int saved = cv::getNumThreads();
   cv::setNumThreads(1);
   auto worker = [&] {
@@ -228,6 +229,26 @@ MatchStats MatchAndVerify(Database& db, const std::vector<std::pair<std::uint32_
   stats.pairs = pairs.size();
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;
+}
+
+}  // namespace metricsfm
+
+namespace metricsfm {
+
+void MatchOptions::Check() const {
+  CheckRange("MatchOptions.max_ratio", max_ratio, 0.0, 1.0);
+  CheckPositive("MatchOptions.max_error_px", max_error_px);
+  CheckRange("MatchOptions.confidence", confidence, 0.0, 1.0);
+  CheckRange("MatchOptions.min_inliers", min_inliers, 5, 100000);
+  CheckRange("MatchOptions.min_inlier_ratio", min_inlier_ratio, 0.0, 1.0);
+  CheckThreads("--threads", threads);
+}
+
+OptionList MatchOptions::ToList() const {
+  OptionList l;
+  l.Add("max_ratio", max_ratio).Add("cross_check", cross_check).Add("max_error_px", max_error_px);
+  l.Add("confidence", confidence).Add("min_inliers", min_inliers).Add("min_inlier_ratio", min_inlier_ratio);
+  return l;
 }
 
 }  // namespace metricsfm

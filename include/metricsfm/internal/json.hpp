@@ -12,8 +12,10 @@ namespace metricsfm::json_util {
 nlohmann::ordered_json ReadJsonFile(const std::filesystem::path& file);
 // As ReadJsonFile, but an absent file is an empty object.
 nlohmann::ordered_json ReadJsonFileOrEmpty(const std::filesystem::path& file);
-// Writes j.dump(indent) and a newline to a temporary name, then renames it over `file`.
+// Writes j.dump(indent) and a newline to a temporary name, then renames it over `file`. (A plain
+// json writes its keys sorted, an ordered_json in insertion order.)
 void WriteJsonFile(const std::filesystem::path& file, const nlohmann::ordered_json& j, int indent);
+void WriteJsonFile(const std::filesystem::path& file, const nlohmann::json& j, int indent);
 
 // Matrices as arrays of rows.
 nlohmann::ordered_json MatrixToJson(const Eigen::MatrixXd& m);

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "metricsfm/options.hpp"
 #include "metricsfm/io/database.hpp"
 
 namespace metricsfm {
@@ -19,6 +20,9 @@ struct MatchOptions {
   int min_inliers = 15;
   double min_inlier_ratio = 0.25;
   int threads = 0;                 // 0 = all cores
+
+  void Check() const;
+  OptionList ToList() const;  // what changes the output (not threads)
 };
 
 // Image pairs to match. Exhaustive: all i < j. Sequential: each image with the next `overlap`

@@ -1,14 +1,14 @@
 // WS/aligned/: alignment.json, segments.json, segments.ply, cloud.ply (docs/formats.md,
-// docs/align_segment.md). Every file is written under a temporary name and renamed, the JSON
-// files last, so a reader never sees a segments.json without its clouds.
+// docs/align_segment.md).
 #include <Eigen/LU>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "metricsfm/align.hpp"
 #include "metricsfm/error.hpp"
+#include "metricsfm/internal/json.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/io/point_cloud.hpp"
-#include "metricsfm/segment.hpp"
+#include "metricsfm/pipeline/artifacts.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -104,10 +104,33 @@ void WriteAlignedOutputs(const fs::path& dir, const Alignment& alignment, const 
   fs::create_directories(dir);
   WritePly(aligned, dir / "cloud.ply");
   WritePly(SegmentsCloud(aligned, segmentation), dir / "segments.ply");
-  WriteFileAtomically(dir / "segments.json", [&](std::ofstream& f) { f << SegmentsJson(segmentation).dump(1) << "\n"; },
-                      false);
-  WriteFileAtomically(dir / "alignment.json", [&](std::ofstream& f) { f << AlignmentJson(alignment).dump(1) << "\n"; },
-                      false);
+  json_util::WriteJsonFile(dir / "segments.json", SegmentsJson(segmentation), 1);
+  json_util::WriteJsonFile(dir / "alignment.json", AlignmentJson(alignment), 1);
+}
+
+void WriteAlignedScene(const fs::path& dir, const AlignedScene& scene) {
+  WriteAlignedOutputs(dir, scene.alignment, scene.cloud, scene.segmentation);
+}
+
+AlignedScene ReadAlignedScene(const fs::path& dir) {
+  AlignedScene s;
+  s.alignment = ReadAlignmentJson(dir / "alignment.json");
+  s.segmentation.segments = ReadSegmentsJson(dir / "segments.json");
+  s.segmentation.ceiling_height = ReadCeilingHeight(dir / "segments.json");
+  s.segmentation.point_spacing = ReadPointSpacing(dir / "segments.json");
+  s.cloud = ReadPly(dir / "cloud.ply");
+  const PointCloud labelled = ReadPly(dir / "segments.ply");
+  const ScalarField* f = labelled.FindField("segment");
+  if (!f || labelled.size() != s.cloud.size())
+    ThrowBadInput((dir / "segments.ply").string(), "", "needs a \"segment\" field with one value per point of cloud.ply");
+  s.segmentation.labels.reserve(f->values.size());
+  const int n = static_cast<int>(s.segmentation.segments.size());
+  for (double v : f->values) {
+    const int l = static_cast<int>(std::lround(v));
+    if (l < -1 || l >= n) ThrowBadInput((dir / "segments.ply").string(), "", "segment label " + std::to_string(l) + " out of range");
+    s.segmentation.labels.push_back(l);
+  }
+  return s;
 }
 
 Alignment ReadAlignmentJson(const fs::path& file) {

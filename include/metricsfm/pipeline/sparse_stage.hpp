@@ -1,6 +1,6 @@
-// The reconstruction controller: ingest, features, matching and mapping into a workspace, each
-// stage skipped when its outputs exist for the same inputs and options (resume), each timed in
-// WS/report.json.
+// The sparse stages' controllers: video keyframes, ingest, features, matching and mapping into a
+// workspace. Each is skipped when its outputs exist for the same inputs and options (resume) and
+// records itself in WS/report.json; RunSparse runs them in order.
 #pragma once
 
 #include <filesystem>
@@ -9,7 +9,8 @@
 
 #include "metricsfm/features.hpp"
 #include "metricsfm/ingest.hpp"
-#include "metricsfm/io/workspace.hpp"
+#include "metricsfm/options.hpp"
+#include "metricsfm/pipeline/workspace.hpp"
 #include "metricsfm/sfm/matching.hpp"
 
 namespace metricsfm {
@@ -17,12 +18,19 @@ namespace metricsfm {
 enum class MatcherKind { kAuto, kExhaustive, kSequential };
 enum class MatchingBackend { kOurs, kColmap };  // OpenCV FLANN + RANSAC, or COLMAP's CPU matchers
 
-struct ReconstructOptions {
+// "auto", "exhaustive", "sequential" / "ours", "colmap"; kUsage naming `flag` for another word.
+MatcherKind ParseMatcherKind(const std::string& name, const std::string& flag = "--matcher");
+MatchingBackend ParseMatchingBackend(const std::string& name, const std::string& flag = "--matching-backend");
+const char* MatcherKindName(MatcherKind kind);
+const char* MatchingBackendName(MatchingBackend backend);
+
+struct SparseOptions {
   std::filesystem::path images;     // folder of photos, or
   std::filesystem::path video;      // a video: keyframes go to WS/frames/
   IngestOptions ingest;
   VideoOptions video_options;
   FeatureOptions features;
+  MatchOptions match;
   MatcherKind matcher = MatcherKind::kAuto;
   MatchingBackend matching_backend = MatchingBackend::kOurs;
   int sequential_overlap = 10;
@@ -37,9 +45,11 @@ struct ReconstructOptions {
   int threads = 0;
   std::string colmap;                  // explicit binary, else $METRICSFM_COLMAP, else PATH
   bool verbose = false;
+
+  void Check() const;  // kUsage naming the flag
 };
 
-struct ReconstructSummary {
+struct SparseSummary {
   std::size_t images = 0, registered = 0, points = 0, models = 0;
   int video_frames = 0;  // frames decoded, for a video
   double mean_reprojection_error = 0;
@@ -49,6 +59,6 @@ struct ReconstructSummary {
 // Produces WS/database.db and WS/sparse/0 (the largest model). Throws kReconstructionFailed
 // when mapping registers fewer than three images, kBadInput for unusable input or a workspace
 // that holds another scene (unless force).
-ReconstructSummary ReconstructSparse(const ReconstructOptions& options, Workspace& ws);
+SparseSummary RunSparse(const SparseOptions& options, Workspace& ws);
 
 }  // namespace metricsfm

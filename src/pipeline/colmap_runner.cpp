@@ -1,4 +1,4 @@
-#include "metricsfm/sfm/colmap_runner.hpp"
+#include "metricsfm/pipeline/colmap_runner.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

@@ -1,0 +1,41 @@
+// The scale stage's controller: WS/aligned (and the model and cloud it came from) to WS/metric/
+// (docs/scale.md): the furniture scale, its Ceres refinement, the metric model and
+// transform.json; when the scale is undetermined, the aligned unscaled model in
+// WS/metric/unscaled/ and transform.json with the reason. Then WS/report.html.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "metricsfm/pipeline/align_stage.hpp"
+#include "metricsfm/pipeline/artifacts.hpp"
+#include "metricsfm/pipeline/workspace.hpp"
+#include "metricsfm/refine.hpp"
+
+namespace metricsfm {
+
+struct ScaleStageOptions {
+  SourceOptions source;           // what WS/aligned was made from (as for RunAlign)
+  MetricOptions metric;
+  bool force = false;             // recompute even when WS/metric is current
+
+  void Check() const;
+};
+
+struct ScaleSummary {
+  TransformRecord transform;      // status "ok": what transform.json holds
+  std::vector<std::string> warnings;
+  bool resumed = false;           // WS/metric was current for the same alignment and options
+  double seconds = 0;
+  std::filesystem::path metric_dir;
+};
+
+// Needs a current WS/aligned (RunAlign first). Throws kScaleUndetermined with the reason after
+// writing the unscaled model (also when resumed), kBadInput when WS/aligned is missing or stale.
+ScaleSummary RunScale(const ScaleStageOptions& options, Workspace& ws);
+
+// WS/report.html from the workspace's JSON artifacts; returns its path.
+std::filesystem::path RunReport(const Workspace& ws);
+
+}  // namespace metricsfm

@@ -1,0 +1,122 @@
+// The scale stage's controller: WS/aligned -> ComputeMetric -> WS/metric/.
+#include "metricsfm/pipeline/scale_stage.hpp"
+
+#include "metricsfm/error.hpp"
+#include "metricsfm/geometry/transform.hpp"
+#include "metricsfm/progress.hpp"
+#include "metricsfm/stopwatch.hpp"
+
+namespace fs = std::filesystem;
+
+namespace metricsfm {
+namespace {
+
+// The model, the cloud and the segment cloud under `input_to_out` (model, dense cloud) and
+// `aligned_to_out` (the aligned clouds) into `dir`.
+void WriteScene(const ScaleInputs& in, const Similarity& input_to_out, const Similarity& aligned_to_out,
+                const fs::path& dir) {
+  fs::create_directories(dir);
+  if (in.model) WriteModel(TransformModel(*in.model, input_to_out), dir, ModelFormat::kBinary);
+  if (in.dense) WritePly(TransformCloud(*in.dense, input_to_out), dir / "fused.ply");
+  else WritePly(TransformCloud(in.scene->cloud, aligned_to_out), dir / "fused.ply");
+  WritePly(TransformCloud(SegmentsCloud(in.scene->cloud, in.scene->segmentation), aligned_to_out), dir / "segments.ply");
+}
+
+void RemoveMetricFiles(const fs::path& dir) {
+  std::error_code ec;
+  for (const char* f : {"cameras.bin", "images.bin", "points3D.bin", "fused.ply", "segments.ply"}) fs::remove(dir / f, ec);
+}
+
+// A documented refusal: the aligned, unscaled model and the reason; no stale metric files.
+void WriteRefusal(const ScaleInputs& in, const MetricOptions& opt, const std::string& reason, Workspace& ws) {
+  const Similarity input_to_aligned = in.scene->alignment.AsSimilarity();
+  fs::create_directories(ws.metric());
+  RemoveMetricFiles(ws.metric());
+  WriteScene(in, input_to_aligned, Similarity{}, ws.unscaled());
+  WriteUndeterminedTransformJson(ws.transform(), reason, input_to_aligned.Matrix(), opt.priors.region);
+}
+
+[[noreturn]] void Refuse(const std::string& reason) { throw Error(ErrorKind::kScaleUndetermined, reason); }
+
+// WS/metric/ was written for `fingerprint`: its transform.json, or the refusal it records.
+ScaleSummary Resumed(Workspace& ws, const Stopwatch& clock) {
+  ScaleSummary summary;
+  summary.transform = ReadTransformJson(ws.transform());
+  if (summary.transform.status != "ok") {
+    ws.RecordResumed("scale");
+    Refuse(summary.transform.reason);
+  }
+  summary.warnings = summary.transform.warnings;
+  summary.resumed = true;
+  summary.seconds = clock.Seconds();
+  summary.metric_dir = ws.metric();
+  ws.RecordResumed("scale");
+  return summary;
+}
+
+}  // namespace
+
+void ScaleStageOptions::Check() const {
+  source.Check();
+  metric.Check();
+}
+
+ScaleSummary RunScale(const ScaleStageOptions& opt, Workspace& ws) {
+  opt.Check();
+  const Stopwatch clock;
+  const std::string align_fp = ws.StageFingerprint("align");
+  if (align_fp.empty())
+    ThrowBadInput(ws.aligned().string(), "", "no current alignment: run 'metricsfm align' (or scale) on this workspace");
+  const SceneSource src = LoadSource(opt.source, ws);
+  const OptionList options = opt.metric.ToList();
+  const std::string fp = Fingerprint(align_fp + "|" + src.fingerprint + "|" + options.Text());
+  if (!opt.force && ws.StageDone("scale", fp) && fs::exists(ws.transform())) return Resumed(ws, clock);
+  ws.ClearStage("scale");
+
+  const AlignedScene scene = ReadAlignedScene(ws.aligned());
+  ScaleInputs in;
+  in.scene = &scene;
+  in.model = src.model ? &*src.model : nullptr;
+  in.dense = &src.cloud;
+  Progress progress("scale", 3);
+  MetricResult r;
+  try {
+    r = ComputeMetric(in, opt.metric);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::kScaleUndetermined) throw;
+    WriteRefusal(in, opt.metric, e.what(), ws);
+    progress.Finish();
+    ws.RecordStage("scale", {{"seconds", clock.Seconds()}, {"scale", 0.0}}, options,
+                   {std::string("scale: ") + e.what()});
+    ws.MarkStageDone("scale", fp);
+    RunReport(ws);
+    throw;
+  }
+  progress.Advance();
+  WriteScene(in, r.input_to_metric, r.aligned_to_metric, ws.metric());
+  progress.Advance();
+  std::error_code ec;
+  fs::remove_all(ws.unscaled(), ec);
+  WriteTransformJson(ws.transform(), r, scene, opt.metric);
+  progress.Advance();
+  progress.Finish();
+
+  ScaleSummary summary;
+  summary.transform = ReadTransformJson(ws.transform());
+  summary.warnings = r.estimate.warnings;
+  summary.metric_dir = ws.metric();
+  summary.seconds = clock.Seconds();
+  std::vector<std::string> warnings;
+  for (const auto& w : r.estimate.warnings) warnings.push_back("scale: " + w);
+  ws.RecordStage("scale", {{"seconds", summary.seconds},
+                           {"scale", r.input_to_metric.scale},
+                           {"scale_sigma", r.scale_sigma},
+                           {"lo95", r.lo95},
+                           {"hi95", r.hi95}},
+                 options, warnings);
+  ws.MarkStageDone("scale", fp);
+  RunReport(ws);
+  return summary;
+}
+
+}  // namespace metricsfm

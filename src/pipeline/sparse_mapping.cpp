@@ -1,0 +1,180 @@
+// The sparse stage's matching and mapping steps, and the names of their options.
+#include <algorithm>
+
+#include "metricsfm/error.hpp"
+#include "metricsfm/io/database.hpp"
+#include "metricsfm/stopwatch.hpp"
+#include "sparse_steps.hpp"
+
+namespace fs = std::filesystem;
+
+namespace metricsfm {
+namespace {
+
+void MatchWithColmap(SparseRun& run, MatcherKind kind) {
+  {
+    Database db(run.ws.database());
+    db.ClearMatches();
+  }
+  const std::string db_path = run.ws.database().string();
+  const std::string nt = std::to_string(run.threads);
+  if (kind == MatcherKind::kExhaustive)
+    run.colmap.Run("matching", "exhaustive_matcher",
+                   {"--database_path", db_path, "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", nt},
+                   run.run_opts);
+  else
+    run.colmap.Run("matching", "sequential_matcher",
+                   {"--database_path", db_path, "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", nt,
+                    "--SequentialMatching.overlap", std::to_string(run.opt.sequential_overlap),
+                    "--SequentialMatching.quadratic_overlap", "1", "--SequentialMatching.loop_detection", "0"},
+                   run.run_opts);
+}
+
+void MatchWithOurs(SparseRun& run, MatcherKind kind) {
+  Database db(run.ws.database());
+  db.ClearMatches();
+  std::vector<std::uint32_t> ids;
+  for (const auto& im : db.ReadImages()) ids.push_back(im.image_id);  // name order, as ingested
+  const auto pairs = kind == MatcherKind::kExhaustive ? ExhaustivePairs(ids)
+                                                      : SequentialPairs(ids, run.opt.sequential_overlap, true);
+  MatchOptions mo = run.opt.match;
+  mo.threads = run.threads;
+  MatchAndVerify(db, pairs, mo);
+}
+
+// Moves COLMAP's models from WS/sparse.tmp into WS/sparse/0, 1, ... largest first.
+std::pair<std::size_t, Reconstruction> AdoptModels(const Workspace& ws) {
+  const fs::path tmp = ws.sparse_tmp();
+  std::vector<std::pair<std::size_t, fs::path>> models;
+  for (const auto& e : fs::directory_iterator(tmp))
+    if (e.is_directory() && HasModel(e.path())) models.emplace_back(ReadModel(e.path()).images.size(), e.path());
+  std::sort(models.begin(), models.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  if (models.empty()) return {0, {}};
+  const fs::path staged = ws.sparse_staged();
+  fs::remove_all(staged);
+  fs::create_directories(staged);
+  for (std::size_t i = 0; i < models.size(); ++i) fs::rename(models[i].second, staged / std::to_string(i));
+  // Replace the old sparse/ only now that the new one is complete.
+  fs::remove_all(ws.sparse());
+  fs::rename(staged, ws.sparse());
+  fs::remove_all(tmp);
+  return {models.size(), ReadModel(ws.sparse_model())};
+}
+
+// `colmap mapper` into WS/sparse.tmp; COLMAP's failure to start a model is the input's fault.
+void RunColmapMapper(SparseRun& run, std::size_t images, const fs::path& images_dir) {
+  const fs::path tmp = run.ws.sparse_tmp();
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  bool no_initial_pair = false;
+  ColmapRunOptions map_opts = run.run_opts;
+  map_opts.on_line = [&](const std::string& line) {
+    no_initial_pair = no_initial_pair || line.find("failed to create sparse model") != std::string::npos;
+  };
+  const bool fixed = run.opt.fix_intrinsics;
+  try {
+    run.colmap.Run("mapping", "mapper",
+                   {"--database_path", run.ws.database().string(), "--image_path", fs::absolute(images_dir).string(),
+                    "--output_path", tmp.string(), "--Mapper.num_threads", std::to_string(run.threads),
+                    "--Mapper.ba_refine_focal_length", fixed ? "0" : "1", "--Mapper.ba_refine_principal_point", "0",
+                    "--Mapper.ba_refine_extra_params", fixed ? "0" : "1"},
+                   map_opts);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::kExternalTool || !no_initial_pair) throw;
+    throw Error(ErrorKind::kReconstructionFailed,
+                "0 of " + std::to_string(images) +
+                    " images registered: no image pair with enough matches to start from (too little overlap or "
+                    "texture; log: " + (run.ws.log_dir() / "mapping.log").string() + ")");
+  }
+}
+
+}  // namespace
+
+MatcherKind ParseMatcherKind(const std::string& name, const std::string& flag) {
+  if (name == "auto") return MatcherKind::kAuto;
+  if (name == "exhaustive") return MatcherKind::kExhaustive;
+  if (name == "sequential") return MatcherKind::kSequential;
+  throw Error(ErrorKind::kUsage, flag + " must be auto, exhaustive or sequential (got '" + name + "')");
+}
+
+MatchingBackend ParseMatchingBackend(const std::string& name, const std::string& flag) {
+  if (name == "ours") return MatchingBackend::kOurs;
+  if (name == "colmap") return MatchingBackend::kColmap;
+  throw Error(ErrorKind::kUsage, flag + " must be ours or colmap (got '" + name + "')");
+}
+
+const char* MatcherKindName(MatcherKind kind) {
+  return kind == MatcherKind::kExhaustive ? "exhaustive" : kind == MatcherKind::kSequential ? "sequential" : "auto";
+}
+
+const char* MatchingBackendName(MatchingBackend backend) { return backend == MatchingBackend::kColmap ? "colmap" : "ours"; }
+
+std::string RunMatching(SparseRun& run, const IngestResult& in, const std::string& fp_features) {
+  const SparseOptions& opt = run.opt;
+  MatcherKind kind = opt.matcher;
+  if (kind == MatcherKind::kAuto)  // a video is an ordered capture
+    kind = opt.video.empty() && in.images.size() <= opt.exhaustive_limit ? MatcherKind::kExhaustive : MatcherKind::kSequential;
+  const bool ours = opt.matching_backend == MatchingBackend::kOurs;
+  OptionList options;
+  options.Add("matcher", MatcherKindName(kind)).Add("backend", MatchingBackendName(opt.matching_backend));
+  options.Add("sequential_overlap", opt.sequential_overlap).Append("match", opt.match.ToList());
+  const std::string fp = Fingerprint(fp_features + "|match:" + options.Text());
+  if (run.ws.StageDone("matching", fp)) {
+    run.summary.stages_skipped.push_back("matching");
+    return fp;
+  }
+  run.ws.ClearStage("matching");
+  const Stopwatch clock;
+  if (ours) MatchWithOurs(run, kind);
+  else MatchWithColmap(run, kind);
+  const Database db(run.ws.database());
+  std::size_t verified = 0;
+  for (const auto& [pair, rows] : db.TwoViewGeometryPairs()) verified += rows > 0;
+  run.ws.RecordStage("matching", {{"seconds", clock.Seconds()}, {"pairs", static_cast<double>(db.NumRows("matches"))},
+                                  {"verified_pairs", static_cast<double>(verified)},
+                                  {"colmap_matcher", ours ? 0.0 : 1.0},
+                                  {"sequential", kind == MatcherKind::kSequential ? 1.0 : 0.0}},
+                     options);
+  run.ws.MarkStageDone("matching", fp);
+  run.summary.stages_run.push_back("matching");
+  return fp;
+}
+
+Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path& images_dir,
+                          const std::string& fp_matching) {
+  OptionList options;
+  options.Add("fix_intrinsics", run.opt.fix_intrinsics);
+  const std::string fp = Fingerprint(fp_matching + "|mapper|" + options.Text());
+  if (run.ws.StageDone("mapping", fp) && HasModel(run.ws.sparse_model())) {
+    run.summary.stages_skipped.push_back("mapping");
+    return ReadModel(run.ws.sparse_model());
+  }
+  run.ws.ClearStage("mapping");
+  const Stopwatch clock;
+  const std::size_t n = in.images.size();
+  RunColmapMapper(run, n, images_dir);
+  auto [count, model] = AdoptModels(run.ws);
+  const std::string log = (run.ws.log_dir() / "mapping.log").string();
+  if (count == 0 || model.images.size() < 3)
+    throw Error(ErrorKind::kReconstructionFailed,
+                std::to_string(count == 0 ? 0 : model.images.size()) + " of " + std::to_string(n) +
+                    " images registered: too little overlap or texture (log: " + log + ")");
+  run.summary.models = count;
+  std::vector<std::string> warnings;
+  if (model.images.size() < n) {
+    warnings.push_back(std::to_string(model.images.size()) + " of " + std::to_string(n) +
+                       " images registered in the largest model (" + std::to_string(count) + " models)");
+    run.summary.warnings.push_back(warnings.back());
+  }
+  run.ws.RecordStage("mapping", {{"seconds", clock.Seconds()}, {"images", static_cast<double>(n)},
+                                 {"registered", static_cast<double>(model.images.size())},
+                                 {"models", static_cast<double>(count)},
+                                 {"points", static_cast<double>(model.points3D.size())},
+                                 {"mean_reprojection_error_px", model.MeanReprojectionError()}},
+                     options, warnings);
+  run.ws.MarkStageDone("mapping", fp);
+  run.summary.stages_run.push_back("mapping");
+  return std::move(model);
+}
+
+}  // namespace metricsfm
