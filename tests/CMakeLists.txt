@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 add_library(metricsfm_test_util STATIC test_util.cpp sfm_fixture.cpp)
-target_link_libraries(metricsfm_test_util PUBLIC metricsfm_sfm GTest::gtest opencv_core opencv_imgcodecs opencv_imgproc opencv_features2d)
+target_link_libraries(metricsfm_test_util PUBLIC metricsfm_pipeline GTest::gtest opencv_core opencv_imgcodecs opencv_imgproc opencv_features2d)
 target_compile_definitions(metricsfm_test_util PUBLIC
   METRICSFM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   METRICSFM_BINARY="$<TARGET_FILE:metricsfm>")

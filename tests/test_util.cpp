@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "metricsfm/error.hpp"
-#include "metricsfm/sfm/colmap_runner.hpp"
+#include "metricsfm/pipeline/colmap_runner.hpp"
 
 namespace metricsfm::test {
 

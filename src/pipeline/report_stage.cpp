@@ -1,5 +1,4 @@
 // WS/report.html: rendered from the workspace's JSON artifacts, so it can be rebuilt at any time.
-#include "metricsfm/error.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/pipeline/scale_stage.hpp"
 #include "metricsfm/report.hpp"
@@ -14,7 +13,6 @@ std::string TextIfExists(const fs::path& file) { return fs::exists(file) ? ReadF
 }  // namespace
 
 fs::path RunReport(const Workspace& ws) {
-  if (!fs::is_directory(ws.root())) ThrowBadInput(ws.root().string(), "", "no such workspace folder");
   RunReportInputs in;
   in.workspace = ws.root().string();
   in.report_json = TextIfExists(ws.report());

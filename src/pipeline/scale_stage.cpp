@@ -27,15 +27,6 @@ void RemoveMetricFiles(const fs::path& dir) {
   for (const char* f : {"cameras.bin", "images.bin", "points3D.bin", "fused.ply", "segments.ply"}) fs::remove(dir / f, ec);
 }
 
-// A documented refusal: the aligned, unscaled model and the reason; no stale metric files.
-void WriteRefusal(const ScaleInputs& in, const MetricOptions& opt, const std::string& reason, Workspace& ws) {
-  const Similarity input_to_aligned = in.scene->alignment.AsSimilarity();
-  fs::create_directories(ws.metric());
-  RemoveMetricFiles(ws.metric());
-  WriteScene(in, input_to_aligned, Similarity{}, ws.unscaled());
-  WriteUndeterminedTransformJson(ws.transform(), reason, input_to_aligned.Matrix(), opt.priors.region);
-}
-
 [[noreturn]] void Refuse(const std::string& reason) { throw Error(ErrorKind::kScaleUndetermined, reason); }
 
 // WS/metric/ was written for `fingerprint`: its transform.json, or the refusal it records.
@@ -55,6 +46,21 @@ ScaleSummary Resumed(Workspace& ws, const Stopwatch& clock) {
 }
 
 }  // namespace
+
+void WriteScaleRefusal(const ScaleInputs& in, const MetricOptions& opt, const std::string& reason, const Workspace& ws) {
+  const Similarity input_to_aligned = in.scene->alignment.AsSimilarity();
+  fs::create_directories(ws.metric());
+  RemoveMetricFiles(ws.metric());
+  WriteScene(in, input_to_aligned, Similarity{}, ws.unscaled());
+  WriteUndeterminedTransformJson(ws.transform(), reason, input_to_aligned.Matrix(), opt.priors.region);
+}
+
+void WriteMetricModel(const ScaleInputs& in, const MetricResult& r, const MetricOptions& opt, const Workspace& ws) {
+  WriteScene(in, r.input_to_metric, r.aligned_to_metric, ws.metric());
+  std::error_code ec;
+  fs::remove_all(ws.unscaled(), ec);
+  WriteTransformJson(ws.transform(), r, *in.scene, opt);
+}
 
 void ScaleStageOptions::Check() const {
   source.Check();
@@ -78,13 +84,13 @@ ScaleSummary RunScale(const ScaleStageOptions& opt, Workspace& ws) {
   in.scene = &scene;
   in.model = src.model ? &*src.model : nullptr;
   in.dense = &src.cloud;
-  Progress progress("scale", 3);
+  Progress progress("scale", 2);
   MetricResult r;
   try {
     r = ComputeMetric(in, opt.metric);
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::kScaleUndetermined) throw;
-    WriteRefusal(in, opt.metric, e.what(), ws);
+    WriteScaleRefusal(in, opt.metric, e.what(), ws);
     progress.Finish();
     ws.RecordStage("scale", {{"seconds", clock.Seconds()}, {"scale", 0.0}}, options,
                    {std::string("scale: ") + e.what()});
@@ -93,11 +99,7 @@ ScaleSummary RunScale(const ScaleStageOptions& opt, Workspace& ws) {
     throw;
   }
   progress.Advance();
-  WriteScene(in, r.input_to_metric, r.aligned_to_metric, ws.metric());
-  progress.Advance();
-  std::error_code ec;
-  fs::remove_all(ws.unscaled(), ec);
-  WriteTransformJson(ws.transform(), r, scene, opt.metric);
+  WriteMetricModel(in, r, opt.metric, ws);
   progress.Advance();
   progress.Finish();
 

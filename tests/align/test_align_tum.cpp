@@ -12,7 +12,7 @@
 #include "metricsfm/align.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/progress.hpp"
-#include "metricsfm/sfm/reconstruct.hpp"
+#include "metricsfm/pipeline/sparse_stage.hpp"
 #include "align_fixture.hpp"
 
 using namespace metricsfm;
@@ -56,10 +56,10 @@ TEST(AlignTum, UpAndFloorOfTheSparseModelAgainstMotionCapture) {
   METRICSFM_REQUIRE_SHARED_DATA(tum, "tum_fr3_long_office");
   Progress::SetEnabled(false);
   test::TempDir dir;
-  ReconstructOptions opt;
+  SparseOptions opt;
   opt.images = tum / "rgb";
   Workspace ws(dir / "ws");
-  ReconstructSparse(opt, ws);
+  RunSparse(opt, ws);
   const Reconstruction model = ReadModel(ws.sparse_model());
   std::map<std::string, Eigen::Vector3d> centres;
   for (const auto& [id, im] : model.images) centres[im.name] = im.ProjectionCenter();

@@ -8,7 +8,7 @@
 #include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
-#include "metricsfm/sfm/colmap_runner.hpp"
+#include "metricsfm/pipeline/colmap_runner.hpp"
 
 using namespace metricsfm;
 

@@ -1,7 +1,7 @@
 // bench_dense: the dense stage on a reconstructed synthetic room, timed and scored.
 //   bench_dense WS DATASET PRESET SEED [key=value ...]
 // DATASET is generated (as `metricsfm synth --preset PRESET --seed SEED` would) when it has no
-// truth.json, and WS gets its sparse model (ReconstructSparse) when it has none. Keys: max_image_size, max_image_scale, iterations, num_sources, best_sources,
+// truth.json, and WS gets its sparse model (RunSparse) when it has none. Keys: max_image_size, max_image_scale, iterations, num_sources, best_sources,
 // window_radius, window_step, max_cost, min_texture, min_consistent, threads, images, width,
 // height (the synth overrides the dataset was made with), skip_dense=1 (score WS/dense/fused.ply).
 // Prints one line of figures; run it under /usr/bin/time -v for the peak memory.
@@ -14,10 +14,11 @@
 
 #include "dense_eval.hpp"
 #include "metricsfm/dense.hpp"
+#include "metricsfm/pipeline/dense_stage.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/progress.hpp"
-#include "metricsfm/sfm/reconstruct.hpp"
+#include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
 
 using namespace metricsfm;
@@ -83,10 +84,10 @@ int main(int argc, char** argv) {
 
     if (!fs::exists(dataset / "truth.json")) WriteSynthDataset(cfg, dataset);
     if (!HasModel(ws.sparse_model())) {
-      ReconstructOptions ro;
+      SparseOptions ro;
       ro.images = dataset / "images";
       const auto t0 = std::chrono::steady_clock::now();
-      const ReconstructSummary rs = ReconstructSparse(ro, ws);
+      const SparseSummary rs = RunSparse(ro, ws);
       std::printf("sparse: %zu of %zu registered in %.1f s\n", rs.registered, rs.images,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
@@ -98,7 +99,7 @@ int main(int argc, char** argv) {
     DenseSummary s;
     if (get("skip_dense", 0) == 0) {
       Progress::SetEnabled(false);
-      s = ReconstructDense(opt, ws);
+      s = RunDense(opt, ws);
     }
     // CPU seconds (ours and COLMAP's children): on a shared machine wall time overstates cost.
     rusage self{}, kids{};

@@ -9,12 +9,13 @@
 #include "../test_util.hpp"
 #include "dense_eval.hpp"
 #include "metricsfm/dense.hpp"
+#include "metricsfm/pipeline/dense_stage.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/progress.hpp"
-#include "metricsfm/sfm/colmap_runner.hpp"
-#include "metricsfm/sfm/reconstruct.hpp"
+#include "metricsfm/pipeline/colmap_runner.hpp"
+#include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
 #include "synth/tracer.hpp"
 
@@ -187,15 +188,15 @@ TEST(Dense, CpuStereoOnAReconstructedRoomMeetsTheAccuracyTargets) {
   SynthConfig cfg = SynthPreset("demo");  // 30 images of 640 x 480
   cfg.seed = 7;
   WriteSynthDataset(cfg, dir / "scene");
-  ReconstructOptions ro;
+  SparseOptions ro;
   ro.images = dir / "scene" / "images";
   ro.features.max_features = 3000;
   Workspace ws(dir / "ws");
-  ASSERT_GE(ReconstructSparse(ro, ws).registered, 25u);
+  ASSERT_GE(RunSparse(ro, ws).registered, 25u);
 
   DenseOptions opt;
   opt.backend = DenseBackend::kCpu;
-  const DenseSummary s = ReconstructDense(opt, ws);
+  const DenseSummary s = RunDense(opt, ws);
   EXPECT_EQ(s.backend, "cpu");
   EXPECT_FALSE(s.skipped);
   EXPECT_GE(s.images, 25u);
@@ -232,7 +233,7 @@ TEST(Dense, CpuStereoOnAReconstructedRoomMeetsTheAccuracyTargets) {
 
   // Same inputs: skipped, untouched.
   const auto before = fs::last_write_time(layout.fused());
-  const DenseSummary again = ReconstructDense(opt, ws);
+  const DenseSummary again = RunDense(opt, ws);
   EXPECT_TRUE(again.skipped);
   EXPECT_EQ(again.fused_points, s.fused_points);
   EXPECT_EQ(fs::last_write_time(layout.fused()), before);
@@ -241,7 +242,7 @@ TEST(Dense, CpuStereoOnAReconstructedRoomMeetsTheAccuracyTargets) {
   // result stays.
   DenseOptions none = opt;
   none.mvs.max_cost = -1;
-  const std::string msg = test::ErrorMessage([&] { ReconstructDense(none, ws); }, ErrorKind::kReconstructionFailed);
+  const std::string msg = test::ErrorMessage([&] { RunDense(none, ws); }, ErrorKind::kReconstructionFailed);
   EXPECT_NE(msg.find("no points"), std::string::npos) << msg;
   EXPECT_EQ(ReadPly(layout.fused()).size(), s.fused_points);
   EXPECT_FALSE(fs::exists(ws.root() / "dense.tmp"));
@@ -252,7 +253,7 @@ TEST(Dense, ErrorsWithoutASparseModelOrCuda) {
   test::TempDir dir;
   Workspace ws(dir / "ws");
   DenseOptions opt;
-  const std::string msg = test::ErrorMessage([&] { ReconstructDense(opt, ws); });
+  const std::string msg = test::ErrorMessage([&] { RunDense(opt, ws); });
   EXPECT_NE(msg.find("no sparse model"), std::string::npos) << msg;
 
   // A (tiny) model so that the backend check is reached.
@@ -264,8 +265,8 @@ TEST(Dense, ErrorsWithoutASparseModelOrCuda) {
   opt.images = dir / "images";
   opt.backend = DenseBackend::kColmap;
   if (ColmapRunner(ws.log_dir()).info().has_cuda) GTEST_SKIP() << "colmap has CUDA: the no-CUDA error cannot occur";
-  const std::string cuda = test::ErrorMessage([&] { ReconstructDense(opt, ws); }, ErrorKind::kExternalTool);
+  const std::string cuda = test::ErrorMessage([&] { RunDense(opt, ws); }, ErrorKind::kExternalTool);
   EXPECT_NE(cuda.find("without CUDA"), std::string::npos) << cuda;
   opt.images = dir / "nowhere";
-  EXPECT_NE(test::ErrorMessage([&] { ReconstructDense(opt, ws); }).find("nowhere"), std::string::npos);
+  EXPECT_NE(test::ErrorMessage([&] { RunDense(opt, ws); }).find("nowhere"), std::string::npos);
 }

@@ -7,4 +7,4 @@ target_include_directories(test_refine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMA
 add_executable(bench_scale_synth bench_scale_synth.cpp metric_fixture.cpp ../scale/scene_segments.cpp)
 target_compile_options(bench_scale_synth PRIVATE ${METRICSFM_WARNINGS})
 target_include_directories(bench_scale_synth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../scale)
-target_link_libraries(bench_scale_synth PRIVATE metricsfm_refine metricsfm_synth)
+target_link_libraries(bench_scale_synth PRIVATE metricsfm_refine metricsfm_geometry metricsfm_synth)

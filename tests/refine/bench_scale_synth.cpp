@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
     oracle.push_back(orc);
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      const MetricResult r = ScaleAndApply(in, MetricOptions{}, dir);
+      const MetricResult r = ComputeMetric(in, MetricOptions{});
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double e = r.input_to_metric.scale / truth - 1;
       err.push_back(std::abs(e));

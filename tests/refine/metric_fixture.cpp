@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "metricsfm/geometry/transform.hpp"
 #include "metricsfm/align.hpp"
 #include "metricsfm/segment.hpp"
 

@@ -16,6 +16,8 @@
 #include "metricsfm/align.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/progress.hpp"
+#include "metricsfm/geometry/transform.hpp"
+#include "metricsfm/pipeline/scale_stage.hpp"
 #include "metricsfm/refine.hpp"
 #include "metricsfm/segment.hpp"
 #include "scene_segments.hpp"
@@ -30,6 +32,19 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// ComputeMetric and the pipeline's writers, into WS/metric of a workspace at `root`.
+MetricResult ScaleInto(const ScaleInputs& in, const MetricOptions& opt, const fs::path& root) {
+  const Workspace ws(root);
+  try {
+    const MetricResult r = ComputeMetric(in, opt);
+    WriteMetricModel(in, r, opt, ws);
+    return r;
+  } catch (const Error& e) {
+    if (e.kind() == ErrorKind::kScaleUndetermined) WriteScaleRefusal(in, opt, e.what(), ws);
+    throw;
+  }
+}
+
 struct Outcome {
   double err = 1;       // |s_est / s_true - 1|
   bool covered = false;
@@ -42,7 +57,7 @@ Outcome RunCase(const test::MetricCase& c, const fs::path& dir, const MetricOpti
   in.scene = &c.aligned;
   in.model = &c.cameras;
   try {
-    const MetricResult r = ScaleAndApply(in, opt, dir);
+    const MetricResult r = ScaleInto(in, opt, dir);
     const double truth = 1 / c.to_input.scale;
     o.err = std::abs(r.input_to_metric.scale / truth - 1);
     o.covered = r.lo95 <= truth && truth <= r.hi95;
@@ -69,10 +84,10 @@ TEST_F(Metric, WritesTheMetricModel) {
   ScaleInputs in;
   in.scene = &c.aligned;
   in.model = &c.cameras;
-  const MetricResult r = ScaleAndApply(in, MetricOptions{}, dir.path());
+  const MetricResult r = ScaleInto(in, MetricOptions{}, dir.path());
   for (const char* f : {"cameras.bin", "images.bin", "points3D.bin", "fused.ply", "segments.ply", "transform.json"})
-    EXPECT_TRUE(fs::exists(dir / f)) << f;
-  const auto j = nlohmann::json::parse(std::ifstream(dir / "transform.json"));
+    EXPECT_TRUE(fs::exists(dir / "metric" / f)) << f;
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "metric" / "transform.json"));
   for (const char* k : {"scale", "scale_sigma", "rotation", "translation", "matrix", "evidence", "scale_interval95",
                         "alternatives", "region", "status"})
     EXPECT_TRUE(j.contains(k)) << k;
@@ -90,7 +105,7 @@ TEST_F(Metric, WritesTheMetricModel) {
   for (const auto& [id, im] : truth.images)
     EXPECT_NEAR(metric.images.at(id).ProjectionCenter().z(), im.ProjectionCenter().z(), 0.03) << im.name;
   // matrix maps input points to metric ones: the fused cloud is the input cloud under it.
-  const PointCloud fused = ReadPly(dir / "fused.ply");
+  const PointCloud fused = ReadPly(dir / "metric" / "fused.ply");
   ASSERT_EQ(fused.size(), c.aligned.cloud.size());
   Eigen::Matrix4d M;
   for (int a = 0; a < 4; ++a)
@@ -181,21 +196,22 @@ TEST_F(Metric, RoomWithoutFurnitureIsRefused) {
   const AlignedScene scene = AlignAndSegment(input, nullptr, ao, so, "bare room");
   test::TempDir dir;
   // A stale result of an earlier run must not survive beside the refusal.
-  { std::ofstream(dir / "fused.ply") << "stale"; }
+  fs::create_directories(dir / "metric");
+  { std::ofstream(dir / "metric" / "fused.ply") << "stale"; }
   ScaleInputs in;
   in.scene = &scene;
-  const std::string msg = test::ErrorMessage([&] { ScaleAndApply(in, MetricOptions{}, dir.path()); },
+  const std::string msg = test::ErrorMessage([&] { ScaleInto(in, MetricOptions{}, dir.path()); },
                                              ErrorKind::kScaleUndetermined);
   EXPECT_NE(msg.find("scale undetermined"), std::string::npos) << msg;
   EXPECT_NE(msg.find("no horizontal surfaces"), std::string::npos) << msg;
-  const auto j = nlohmann::json::parse(std::ifstream(dir / "transform.json"));
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "metric" / "transform.json"));
   EXPECT_EQ(j["status"], "undetermined");
   EXPECT_EQ(j["reason"], msg);
-  EXPECT_FALSE(fs::exists(dir / "fused.ply"));
-  EXPECT_TRUE(fs::exists(dir / "unscaled" / "fused.ply"));
-  EXPECT_TRUE(fs::exists(dir / "unscaled" / "segments.ply"));
+  EXPECT_FALSE(fs::exists(dir / "metric" / "fused.ply"));
+  EXPECT_TRUE(fs::exists(dir / "metric" / "unscaled" / "fused.ply"));
+  EXPECT_TRUE(fs::exists(dir / "metric" / "unscaled" / "segments.ply"));
   // The unscaled model is the aligned one: floor at z = 0, z up, input units.
-  const PointCloud unscaled = ReadPly(dir / "unscaled" / "fused.ply");
+  const PointCloud unscaled = ReadPly(dir / "metric" / "unscaled" / "fused.ply");
   float zmin = 1e30f, zmax = -1e30f;
   for (const auto& p : unscaled.positions) {
     zmin = std::min(zmin, p.z());
@@ -221,7 +237,7 @@ TEST_F(Metric, PclRoomScanScaleRecovered) {
     test::TempDir dir;
     ScaleInputs in;
     in.scene = &scene;
-    const MetricResult r = ScaleAndApply(in, MetricOptions{}, dir.path());
+    const MetricResult r = ScaleInto(in, MetricOptions{}, dir.path());
     const double e = std::abs(r.input_to_metric.scale * sim.scale - 1);
     std::string heights;
     for (const auto& ev : r.estimate.evidence)

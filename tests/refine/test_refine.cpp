@@ -10,6 +10,7 @@
 #include "metric_fixture.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/camera_models.hpp"
+#include "metricsfm/geometry/transform.hpp"
 #include "metricsfm/refine.hpp"
 
 namespace metricsfm {

@@ -11,6 +11,7 @@
 #include "metricsfm/eval.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/progress.hpp"
+#include "metricsfm/pipeline/scale_stage.hpp"
 #include "metricsfm/report.hpp"
 #include "../test_util.hpp"
 
@@ -113,12 +114,15 @@ fs::path EvalRun(const fs::path& dir) {
   return o.out;
 }
 
+// WS/report.html as the pipeline writes it.
+std::string RunReportPage(const fs::path& ws) { return ReadFileToString(RunReport(Workspace(ws))); }
+
 }  // namespace
 
 TEST(RunReport, StagesScaleHistogramWarnings) {
   TempDir tmp;
   MakeWorkspace(tmp.path(), true);
-  const fs::path page_path = WriteRunReport(tmp.path());
+  const fs::path page_path = RunReport(Workspace(tmp.path()));
   EXPECT_EQ(page_path, tmp.path() / "report.html");
   const std::string page = ReadFileToString(page_path);
   for (const char* s : {"0.012345", "0.01211 - 0.01258", "ingest", "mapping", "42.2", "registered 29", "2 images skipped: corrupt JPEG",
@@ -131,17 +135,16 @@ TEST(RunReport, StagesScaleHistogramWarnings) {
 TEST(RunReport, SaysWhenScaleIsMissingOrUndetermined) {
   TempDir tmp;
   MakeWorkspace(tmp / "a", false);
-  EXPECT_TRUE(Contains(RenderRunReport(tmp / "a"), "Scale not determined: WS/metric/transform.json is absent"));
+  EXPECT_TRUE(Contains(RunReportPage(tmp / "a"), "Scale not determined: WS/metric/transform.json is absent"));
   MakeWorkspace(tmp / "b", true, "undetermined");
-  const std::string page = RenderRunReport(tmp / "b");
+  const std::string page = RunReportPage(tmp / "b");
   EXPECT_TRUE(Contains(page, "Scale undetermined (status: undetermined)"));
   EXPECT_FALSE(Contains(page, "id='scale-table'"));
   // An empty workspace still gives a page that says what is absent.
   fs::create_directories(tmp / "c");
-  const std::string empty = RenderRunReport(tmp / "c");
+  const std::string empty = RunReportPage(tmp / "c");
   EXPECT_TRUE(Contains(empty, "No stages recorded"));
   EXPECT_TRUE(Contains(empty, "segments.json is absent"));
-  EXPECT_EQ(metricsfm::test::ErrorMessage([&] { RenderRunReport(tmp / "none"); }).find("no such workspace") != std::string::npos, true);
 }
 
 TEST(EvalReport, KeyFiguresFromEvalJson) {
@@ -162,7 +165,7 @@ TEST(ReportsInChromium, ScreenshotsNotBlankAndFiguresInDom) {
   if (Chromium().empty()) GTEST_SKIP() << "chromium is not installed (Debian package 'chromium', tools/setup.sh): browser test skipped";
   TempDir tmp;
   MakeWorkspace(tmp / "ws", true);
-  const fs::path run_page = WriteRunReport(tmp / "ws");
+  const fs::path run_page = RunReport(Workspace(tmp / "ws"));
   const fs::path eval_dir = EvalRun(tmp.path());
   std::string dom;
   ASSERT_TRUE(RenderInChromium(run_page, tmp / "run.png", dom)) << "chromium failed to render " << run_page;

@@ -12,6 +12,7 @@
 #include "metricsfm/align.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/progress.hpp"
+#include "metricsfm/pipeline/artifacts.hpp"
 #include "metricsfm/segment.hpp"
 
 using namespace metricsfm;

@@ -6,8 +6,8 @@
 
 #include "../test_util.hpp"
 #include "metricsfm/io.hpp"
-#include "metricsfm/sfm/colmap_runner.hpp"
-#include "metricsfm/sfm/reconstruct.hpp"
+#include "metricsfm/pipeline/colmap_runner.hpp"
+#include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
 
 using namespace metricsfm;
@@ -46,11 +46,11 @@ TEST(ColmapInterop, OurDatabaseIsMatchedAndMappedAndTheModelRoundTrips) {
     expected_images = 30;
   }
   // Our ingest and OpenCV features write the database; COLMAP's matcher and mapper read it.
-  ReconstructOptions opt;
+  SparseOptions opt;
   opt.images = ws / "images";
   opt.matcher = MatcherKind::kExhaustive;
   Workspace workspace(ws.path());
-  ReconstructSparse(opt, workspace);
+  RunSparse(opt, workspace);
   {
     Database db(ws / "database.db");
     EXPECT_EQ(db.NumRows("keypoints"), expected_images);

@@ -9,7 +9,7 @@
 #include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
-#include "metricsfm/sfm/reconstruct.hpp"
+#include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
 
 using namespace metricsfm;
@@ -27,8 +27,8 @@ SynthConfig DemoRoom(const fs::path& dir) {
 }
 
 // Options that reconstruct DemoRoom(dir) quickly.
-ReconstructOptions DemoRoomOptions(const fs::path& dir) {
-  ReconstructOptions opt;
+SparseOptions DemoRoomOptions(const fs::path& dir) {
+  SparseOptions opt;
   opt.images = dir / "scene" / "images";
   opt.features.max_features = 3000;
   return opt;
@@ -42,9 +42,9 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
   const SynthConfig cfg = DemoRoom(dir.path());
   std::ofstream(dir / "scene" / "images" / "zz_broken.jpg") << "\xff\xd8 not really";
 
-  ReconstructOptions opt = DemoRoomOptions(dir.path());
+  SparseOptions opt = DemoRoomOptions(dir.path());
   Workspace ws(dir / "ws");
-  const ReconstructSummary s = ReconstructSparse(opt, ws);
+  const SparseSummary s = RunSparse(opt, ws);
   EXPECT_EQ(s.images, 30u) << "the corrupt file is skipped";
   EXPECT_EQ(s.registered, 30u);
   EXPECT_LT(s.mean_reprojection_error, 1.0);
@@ -60,7 +60,7 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
 
   // Same inputs and options: every stage is skipped, the model is untouched.
   const auto before = fs::last_write_time(ws.sparse_model() / "points3D.bin");
-  const ReconstructSummary again = ReconstructSparse(opt, ws);
+  const SparseSummary again = RunSparse(opt, ws);
   EXPECT_TRUE(again.stages_run.empty());
   EXPECT_EQ(again.stages_skipped.size(), 4u);
   EXPECT_EQ(fs::last_write_time(ws.sparse_model() / "points3D.bin"), before);
@@ -68,7 +68,7 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
   // Another option reruns from the stage it affects; here COLMAP's own sequential matcher.
   opt.matcher = MatcherKind::kSequential;
   opt.matching_backend = MatchingBackend::kColmap;
-  const ReconstructSummary seq = ReconstructSparse(opt, ws);
+  const SparseSummary seq = RunSparse(opt, ws);
   EXPECT_EQ(seq.stages_run, (std::vector<std::string>{"matching", "mapping"}));
   EXPECT_GE(seq.registered, 15u) << "sequential pairs only: weaker than exhaustive on a loop, but a model";
   EXPECT_TRUE(fs::exists(ws.log_dir() / "matching.log"));
@@ -80,9 +80,9 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
   other.width = 160;
   other.height = 120;
   WriteSynthDataset(other, dir / "other");
-  ReconstructOptions o2 = opt;
+  SparseOptions o2 = opt;
   o2.images = dir / "other" / "images";
-  EXPECT_NE(test::ErrorMessage([&] { ReconstructSparse(o2, ws); }).find("already holds another scene (30 images"),
+  EXPECT_NE(test::ErrorMessage([&] { RunSparse(o2, ws); }).find("already holds another scene (30 images"),
             std::string::npos);
   EXPECT_TRUE(HasModel(ws.sparse_model())) << "the earlier result survives the refusal";
 }
@@ -91,30 +91,30 @@ TEST(Reconstruct, KnownCalibrationIsUsedAndKeptFixed) {
   METRICSFM_REQUIRE_COLMAP();
   test::TempDir dir;
   const Camera truth = GenerateScene(DemoRoom(dir.path())).camera;
-  ReconstructOptions opt = DemoRoomOptions(dir.path());
+  SparseOptions opt = DemoRoomOptions(dir.path());
   Workspace ws(dir / "ws");
 
   // Bad calibrations are refused before anything is written, each naming the option.
   opt.camera_model = "PINHOLE";
   opt.camera_params = {500, 500, 320};
-  EXPECT_NE(test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kBadInput).find("PINHOLE takes 4 parameters"),
+  EXPECT_NE(test::ErrorMessage([&] { RunSparse(opt, ws); }, ErrorKind::kBadInput).find("PINHOLE takes 4 parameters"),
             std::string::npos);
   opt.camera_model = "PINHOLEX";
-  EXPECT_NE(test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kBadInput).find("unknown camera model"),
+  EXPECT_NE(test::ErrorMessage([&] { RunSparse(opt, ws); }, ErrorKind::kBadInput).find("unknown camera model"),
             std::string::npos);
   opt.camera_model = "PINHOLE";
   opt.camera_params = {500, 500, 320, 900};
-  EXPECT_NE(test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kBadInput).find("does not fit the 640 x 480"),
+  EXPECT_NE(test::ErrorMessage([&] { RunSparse(opt, ws); }, ErrorKind::kBadInput).find("does not fit the 640 x 480"),
             std::string::npos);
   opt.camera_model.clear();
-  EXPECT_NE(test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kBadInput).find("give both"), std::string::npos);
+  EXPECT_NE(test::ErrorMessage([&] { RunSparse(opt, ws); }, ErrorKind::kBadInput).find("give both"), std::string::npos);
   EXPECT_FALSE(fs::exists(ws.database()));
 
   // The generator's own camera, fixed: the model keeps it to the last digit and registers all.
   opt.camera_model = std::string(truth.Info().name);
   opt.camera_params = truth.params;
   opt.fix_intrinsics = true;
-  const ReconstructSummary s = ReconstructSparse(opt, ws);
+  const SparseSummary s = RunSparse(opt, ws);
   EXPECT_EQ(s.registered, 30u);
   const Reconstruction model = ReadModel(ws.sparse_model());
   ASSERT_EQ(model.cameras.size(), 1u);
@@ -125,9 +125,9 @@ TEST(Reconstruct, KnownCalibrationIsUsedAndKeptFixed) {
   const std::string log = ReadFileToString(ws.log_dir() / "mapping.log");
   EXPECT_NE(log.find("--Mapper.ba_refine_focal_length 0"), std::string::npos);
   // Resume: the same calibration skips every stage; letting the mapper refine it redoes mapping only.
-  EXPECT_TRUE(ReconstructSparse(opt, ws).stages_run.empty());
+  EXPECT_TRUE(RunSparse(opt, ws).stages_run.empty());
   opt.fix_intrinsics = false;
-  EXPECT_EQ(ReconstructSparse(opt, ws).stages_run, (std::vector<std::string>{"mapping"}));
+  EXPECT_EQ(RunSparse(opt, ws).stages_run, (std::vector<std::string>{"mapping"}));
 }
 
 TEST(Reconstruct, TooLittleOverlapIsAReconstructionFailure) {
@@ -144,10 +144,10 @@ TEST(Reconstruct, TooLittleOverlapIsAReconstructionFailure) {
     fs::create_directories(dir / "images");
     fs::copy_file(dir / ("s" + std::to_string(seed)) / "images" / "img_0000.jpg", dir / "images" / ("room" + std::to_string(seed) + ".jpg"));
   }
-  ReconstructOptions opt;
+  SparseOptions opt;
   opt.images = dir / "images";
   Workspace ws(dir / "ws");
-  const std::string msg = test::ErrorMessage([&] { ReconstructSparse(opt, ws); }, ErrorKind::kReconstructionFailed);
+  const std::string msg = test::ErrorMessage([&] { RunSparse(opt, ws); }, ErrorKind::kReconstructionFailed);
   EXPECT_NE(msg.find("of 2 images registered"), std::string::npos) << msg;
 }
 
@@ -160,10 +160,10 @@ TEST(Reconstruct, VideoKeyframesAllRegister) {
   cfg.width = 640;
   cfg.height = 480;
   WriteSynthDataset(cfg, dir / "scene");
-  ReconstructOptions opt;
+  SparseOptions opt;
   opt.video = dir / "scene" / "video.mp4";
   Workspace ws(dir / "ws");
-  const ReconstructSummary s = ReconstructSparse(opt, ws);
+  const SparseSummary s = RunSparse(opt, ws);
   EXPECT_EQ(s.video_frames, 120);
   EXPECT_LE(s.images * 3, 120u) << "at most a third of the frames kept";
   EXPECT_GE(s.images, 5u);
@@ -189,10 +189,10 @@ TEST(Reconstruct, VideoMadeFromTheTumFrames) {
       for (int k = 0; k < 30; ++k) out.write(img);
     }
   }
-  ReconstructOptions opt;
+  SparseOptions opt;
   opt.video = dir / "tum.mp4";
   Workspace ws(dir / "ws");
-  const ReconstructSummary s = ReconstructSparse(opt, ws);
+  const SparseSummary s = RunSparse(opt, ws);
   EXPECT_EQ(s.video_frames, 17 * 30);
   EXPECT_LE(s.images * 3, static_cast<std::size_t>(s.video_frames));
   EXPECT_GE(s.images, 10u);

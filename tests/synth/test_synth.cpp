@@ -9,7 +9,7 @@
 #include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
-#include "metricsfm/sfm/reconstruct.hpp"
+#include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
 
 using namespace metricsfm;
@@ -223,10 +223,10 @@ TEST(Synth, ColmapReconstructsAGeneratedRoomAndMatchesTheTruth) {
   cfg.seed = 2;
   WriteSynthDataset(cfg, ws / "scene");
   const SynthScene truth = GenerateScene(cfg);
-  ReconstructOptions opt;
+  SparseOptions opt;
   opt.images = ws / "scene" / "images";
   Workspace workspace(ws / "ws");
-  ReconstructSparse(opt, workspace);
+  RunSparse(opt, workspace);
   const Reconstruction model = ReadModel(workspace.sparse_model());
 
   EXPECT_EQ(model.images.size(), truth.poses.size()) << "every image registers";

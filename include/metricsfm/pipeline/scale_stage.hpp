@@ -35,6 +35,14 @@ struct ScaleSummary {
 // writing the unscaled model (also when resumed), kBadInput when WS/aligned is missing or stale.
 ScaleSummary RunScale(const ScaleStageOptions& options, Workspace& ws);
 
+// The writers RunScale uses, for callers that computed the result themselves: the metric model
+// and transform.json into WS/metric (removing WS/metric/unscaled), or the documented refusal
+// (the aligned, unscaled model in WS/metric/unscaled, no stale metric files, the reason).
+void WriteMetricModel(const ScaleInputs& inputs, const MetricResult& result, const MetricOptions& options,
+                      const Workspace& ws);
+void WriteScaleRefusal(const ScaleInputs& inputs, const MetricOptions& options, const std::string& reason,
+                       const Workspace& ws);
+
 // WS/report.html from the workspace's JSON artifacts; returns its path.
 std::filesystem::path RunReport(const Workspace& ws);
 
