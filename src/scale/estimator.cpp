@@ -3,64 +3,28 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
-#include <numbers>
 #include <sstream>
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/scale.hpp"
+#include "mixture.hpp"
 
 namespace metricsfm {
 namespace {
 
-// Background: uniform in log height over 5 cm - 5 m (shelves, clutter, windowsills, ...).
-constexpr double kBackgroundLogSpan = 4.605170185988091;  // log(5 / 0.05)
+using scale_internal::Candidates;
+using scale_internal::ClassComponents;
+using scale_internal::Component;
+using scale_internal::Mixture;
+using scale_internal::Observation;
+using scale_internal::Refined;
+
 // Weak room priors, used only to rank modes: ceilings 2.2-3.7 m, hand-held cameras 1-2 m.
 constexpr double kCeilingLogMean = 0.993251773010283;     // log 2.7 m
 constexpr double kCeilingLogSd = 0.18;
 constexpr double kCameraLogMean = 0.371563556432483;      // log 1.45 m
 constexpr double kCameraLogSd = 0.25;
-constexpr double kGate = 3.0;  // a segment is assigned only within 3 sigma of a prior
-// A segment smaller than 0.75 x a class's min_size at the candidate scale (occlusion allowed
-// for) is unlikely to be that class: its density is multiplied by 0.02.
-constexpr double kSizeSlack = 0.75;
-// Occlusion only makes a surface smaller; it reads larger than its object only by a rim of edge
-// points, so the largest plausible size gets a slack of its own.
-constexpr double kMaxSizeSlack = 0.9;
-const double kLogSmall = std::log(0.02);
-
-struct Observation {
-  int segment = -1;
-  double height = 0;      // model units
-  double log_h = 0;
-  double weight = 1;
-  double meas = 0;        // relative measurement sd
-  double length = 0, width = 0;  // extent of the surface (model units), 0 = unknown
-  double points = 1;             // number of points
-};
-
-struct Component {          // one Gaussian in log height: a class, or one mark of a class
-  int cls = 0;              // index into the enabled classes
-  double mean = 0, sd = 0;  // metres
-  double log_mean = 0, rel_sd = 0;
-  double pi = 0;            // mixture weight
-  double min_length = 0, min_width = 0;  // metres
-  double max_length = 0, max_width = 0;  // metres, 0 = any
-};
-
-// log of the size factor of observation o for component c at scale exp(u).
-double SizeTerm(const Observation& o, const Component& c, double s) {
-  if (o.length <= 0) return 0;
-  if (o.length * s < kSizeSlack * c.min_length || o.width * s < kSizeSlack * c.min_width) return kLogSmall;
-  if (c.max_length > 0 && (o.length * s > c.max_length / kMaxSizeSlack || o.width * s > c.max_width / kMaxSizeSlack))
-    return kLogSmall;
-  return 0;
-}
-
-double LogNormalPdf(double x, double m, double s) {
-  const double z = (x - m) / s;
-  return -0.5 * z * z - std::log(s * std::sqrt(2 * std::numbers::pi));
-}
+constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % quantile of the normal
 
 std::string Fmt(double v, int prec = 3) {
   std::ostringstream o;
@@ -69,63 +33,72 @@ std::string Fmt(double v, int prec = 3) {
   return o.str();
 }
 
-class Mixture {
- public:
-  Mixture(std::vector<Observation> obs, std::vector<Component> comps, double background_weight)
-      : obs_(std::move(obs)), comps_(std::move(comps)), log_bg_(std::log(background_weight / kBackgroundLogSpan)) {}
+std::string PartialFloorSeen(const ScaleContext& ctx) {
+  return "the floor was seen only in parts (" + Fmt(100 * ctx.floor_share, 2) + " % of the cloud)";
+}
 
-  const std::vector<Observation>& obs() const { return obs_; }
-  const std::vector<Component>& comps() const { return comps_; }
+std::string CameraWindow(const ScaleOptions& opt) {
+  return Fmt(opt.min_camera_height_m) + "-" + Fmt(opt.max_camera_height_m) + " m";
+}
 
-  double Sd(const Observation& o, const Component& c) const { return std::sqrt(c.rel_sd * c.rel_sd + o.meas * o.meas); }
+// Whether a floor seen only in parts is used: a plain floor under a camera looking at desks
+// reconstructs sparsely, so it counts when the cameras confirm it below (checked once the
+// scale is known). Throws when there is no floor to measure heights from.
+bool UsesPartialFloor(const ScaleContext& ctx, const ScaleOptions& opt) {
+  const bool partial_floor = opt.require_floor && !ctx.floor_found && ctx.floor_share >= opt.min_partial_floor_share &&
+                             ctx.camera_heights.size() >= 3;
+  if (opt.require_floor && !ctx.floor_found && !partial_floor)
+    throw Error(ErrorKind::kScaleUndetermined,
+                "scale undetermined: no floor was found, so no heights above the floor can be measured");
+  return partial_floor;
+}
 
-  // Sum over observations of w log(bg + sum_j pi_j N(u + log h; m_j, s_ij)).
-  double LogLikelihood(double u) const {
-    double sum = 0;
-    std::vector<double> terms(comps_.size());
-    const double s = std::exp(u);
-    for (const auto& o : obs_) {
-      double best = log_bg_;
-      for (std::size_t j = 0; j < comps_.size(); ++j) {
-        const Component& c = comps_[j];
-        terms[j] = std::log(c.pi) + LogNormalPdf(u + o.log_h, c.log_mean, Sd(o, c)) + SizeTerm(o, c, s);
-        best = std::max(best, terms[j]);
-      }
-      double acc = std::exp(log_bg_ - best);
-      for (double t : terms) acc += std::exp(t - best);
-      sum += o.weight * (best + std::log(acc));
-    }
-    return sum;
-  }
-  double BackgroundLogLikelihood() const {
-    double sum = 0;
-    for (const auto& o : obs_) sum += o.weight * log_bg_;
-    return sum;
-  }
+// Median height of the cameras (model units), 0 with fewer than 3 known.
+double MedianCameraHeight(const ScaleContext& ctx) {
+  std::vector<double> heights_cam = ctx.camera_heights;
+  heights_cam.erase(std::remove_if(heights_cam.begin(), heights_cam.end(), [](double h) { return !(h > 0); }),
+                    heights_cam.end());
+  if (heights_cam.size() < 3) return 0;
+  std::nth_element(heights_cam.begin(), heights_cam.begin() + heights_cam.size() / 2, heights_cam.end());
+  return heights_cam[heights_cam.size() / 2];
+}
 
-  // The component that explains observation i best at u, or -1 for the background.
-  int Assign(std::size_t i, double u) const {
-    const Observation& o = obs_[i];
-    int best = -1;
-    double best_t = log_bg_;
-    for (std::size_t j = 0; j < comps_.size(); ++j) {
-      const Component& c = comps_[j];
-      const double s = Sd(o, c);
-      if (std::abs(u + o.log_h - c.log_mean) > kGate * s) continue;
-      const double t = std::log(c.pi) + LogNormalPdf(u + o.log_h, c.log_mean, s) + SizeTerm(o, c, std::exp(u));
-      if (t > best_t) {
-        best_t = t;
-        best = static_cast<int>(j);
-      }
-    }
-    return best;
-  }
-
- private:
-  std::vector<Observation> obs_;
-  std::vector<Component> comps_;
-  double log_bg_;
+struct Grid {
+  double umin = 0, step = 0;
+  std::size_t n = 0;
+  double U(std::size_t i) const { return umin + step * static_cast<double>(i); }
 };
+
+// Grid over u covering every candidate alignment of an observation with a prior of its kind;
+// with a partial floor, only scales that put the cameras where hand-held cameras are held.
+Grid SearchGrid(const Mixture& mix, const ScaleContext& ctx, const ScaleOptions& opt, bool partial_floor,
+                double median_camera) {
+  double umin = std::numeric_limits<double>::max(), umax = -umin;
+  for (const auto& o : mix.obs())
+    for (const auto& c : mix.comps()) {
+      const double d = c.log_mean - o.log_h;
+      if (std::abs(d) > scale_internal::kDoorShift / 2) continue;
+      umin = std::min(umin, d);
+      umax = std::max(umax, d);
+    }
+  umin -= 0.3;
+  umax += 0.3;
+  if (partial_floor) {
+    const double lo = median_camera > 0 ? std::log(opt.min_camera_height_m / median_camera) : umax;
+    const double hi = median_camera > 0 ? std::log(opt.max_camera_height_m / median_camera) : umin;
+    umin = std::max(umin, lo);
+    umax = std::min(umax, hi);
+    if (!(umax > umin))
+      throw Error(ErrorKind::kScaleUndetermined, "scale undetermined: " + PartialFloorSeen(ctx) +
+                                                     " and no furniture scale puts the cameras " + CameraWindow(opt) +
+                                                     " above it");
+  }
+  Grid g;
+  g.umin = umin;
+  g.step = std::max(opt.grid_step, (umax - umin) / 200000.0);
+  g.n = static_cast<std::size_t>(std::ceil((umax - umin) / g.step)) + 1;
+  return g;
+}
 
 double RoomLogPrior(double u, const ScaleContext& ctx, double median_camera) {
   double lp = 0;
@@ -140,339 +113,150 @@ double RoomLogPrior(double u, const ScaleContext& ctx, double median_camera) {
   return lp;
 }
 
-struct Refined {
-  double u = 0, rel_sigma = 0;
-  std::vector<int> assignment;        // per observation: component or -1
-  std::vector<double> obs_weight;     // share in the estimate
-  int assigned = 0;
+struct Profile {
+  std::vector<double> lp;    // log posterior (up to a constant) at each grid point
+  std::vector<double> room;  // its room-prior part
+  double base = 0;           // log likelihood with every segment background
 };
 
-// Per-class combination at a fixed assignment, iterated until the assignment settles.
-Refined RefineMode(const Mixture& mix, const std::vector<FurniturePrior>& classes, double u0, double rho) {
-  Refined r;
-  r.u = u0;
-  const auto& obs = mix.obs();
-  for (int iter = 0; iter < 20; ++iter) {
-    std::vector<int> assign(obs.size());
-    for (std::size_t i = 0; i < obs.size(); ++i) assign[i] = mix.Assign(i, r.u);
-    // Groups: one per component (a class, or one of its marks).
-    std::map<int, ClassGroup> groups;
-    std::map<int, std::vector<std::size_t>> members;
-    for (std::size_t i = 0; i < obs.size(); ++i) {
-      if (assign[i] < 0) continue;
-      const Component& c = mix.comps()[assign[i]];
-      ClassGroup& g = groups[assign[i]];
-      g.prior_mean = c.mean;
-      g.prior_sd = c.sd;
-      g.heights.push_back(obs[i].height);
-      g.weights.push_back(obs[i].weight * std::sqrt(obs[i].points));
-      g.meas_rel_sd.push_back(obs[i].meas);
-      members[assign[i]].push_back(i);
-    }
-    (void)classes;
-    if (groups.empty()) {
-      r.assignment = assign;
-      r.assigned = 0;
-      return r;
-    }
-    std::vector<ClassGroup> list;
-    std::vector<int> keys;
-    for (auto& [k, g] : groups) {
-      keys.push_back(k);
-      list.push_back(g);
-    }
-    const CombinedScale cs = CombineClassGroups(list, rho);
-    const double u_new = std::log(cs.scale);
-    r.obs_weight.assign(obs.size(), 0.0);
-    for (std::size_t g = 0; g < keys.size(); ++g) {
-      double n = 0;
-      for (std::size_t i : members[keys[g]]) n += obs[i].weight * std::sqrt(obs[i].points);
-      for (std::size_t i : members[keys[g]])
-        r.obs_weight[i] = cs.group_weight[g] * obs[i].weight * std::sqrt(obs[i].points) / n;
-    }
-    // Classes that disagree more than their priors allow widen the interval (Birge ratio).
-    r.rel_sigma = cs.rel_sigma * (cs.dof > 0 ? std::sqrt(std::max(1.0, cs.chi2 / cs.dof)) : 1.0);
-    const bool settled = assign == r.assignment && std::abs(u_new - r.u) < 1e-9;
-    r.assignment = assign;
-    r.u = u_new;
-    r.assigned = static_cast<int>(std::count_if(assign.begin(), assign.end(), [](int a) { return a >= 0; }));
-    if (settled) break;
+Profile LogPosterior(const Mixture& mix, const Grid& grid, const ScaleContext& ctx, const ScaleOptions& opt,
+                     double median_camera) {
+  Profile p;
+  p.base = mix.BackgroundLogLikelihood();
+  p.lp.resize(grid.n);
+  p.room.resize(grid.n);
+  for (std::size_t i = 0; i < grid.n; ++i) {
+    const double u = grid.U(i);
+    p.room[i] = opt.use_room_priors ? RoomLogPrior(u, ctx, median_camera) : 0.0;
+    p.lp[i] = mix.LogLikelihood(u) + p.room[i];
   }
-  return r;
+  return p;
 }
 
-std::string Explain(const Mixture& mix, const std::vector<FurniturePrior>& classes, const std::vector<int>& assignment) {
-  std::map<std::string, int> counts;
-  for (int a : assignment)
-    if (a >= 0) ++counts[classes[mix.comps()[a].cls].name];
-  std::string s;
-  for (const auto& [name, n] : counts) s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + name;
-  return s.empty() ? "nothing" : s;
-}
-
-}  // namespace
-
-ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const ScaleContext& ctx,
-                            const PriorTable& priors, const ScaleOptions& opt) {
-  // A floor seen only in parts (a plain floor under a camera looking at desks reconstructs
-  // sparsely) is used when the cameras confirm it below; checked once the scale is known.
-  const bool partial_floor = opt.require_floor && !ctx.floor_found && ctx.floor_share >= opt.min_partial_floor_share &&
-                             ctx.camera_heights.size() >= 3;
-  if (opt.require_floor && !ctx.floor_found && !partial_floor)
-    throw Error(ErrorKind::kScaleUndetermined,
-                "scale undetermined: no floor was found, so no heights above the floor can be measured");
-
-  // Enabled classes and their mixture components.
-  std::vector<FurniturePrior> classes;
-  for (const auto& c : priors.classes)
-    if (c.enabled && c.surface != PriorSurface::kPoint) classes.push_back(c);
-  double total_w = 0;
-  for (const auto& c : classes) total_w += c.weight;
-  if (classes.empty() || total_w <= 0) throw Error(ErrorKind::kScaleUndetermined, "scale undetermined: no furniture class is enabled");
-  const bool want_doors = std::any_of(classes.begin(), classes.end(),
-                                      [](const FurniturePrior& c) { return c.surface == PriorSurface::kVerticalTop; });
-  std::vector<Component> horizontal_comps, door_comps;
-  for (std::size_t k = 0; k < classes.size(); ++k) {
-    const FurniturePrior& c = classes[k];
-    const double pi = (1 - priors.background_weight) * c.weight / total_w;
-    auto& out = c.surface == PriorSurface::kVerticalTop ? door_comps : horizontal_comps;
-    if (c.marks.empty()) {
-      out.push_back({static_cast<int>(k), c.mean, c.sd, std::log(c.mean), c.sd / c.mean, pi, c.min_length, c.min_width, c.max_length,
-                       c.max_width});
-    } else {
-      for (double m : c.marks)
-        out.push_back({static_cast<int>(k), m, c.mark_sd, std::log(m), c.mark_sd / m, pi / c.marks.size(), c.min_length,
-                       c.min_width, c.max_length, c.max_width});
-    }
-  }
-
-  // The underside of a slab (a table top seen from below, as laser scans and low cameras see it)
-  // is a horizontal segment just below a top of the same footprint: not a furniture height.
-  std::vector<bool> underside(segments.size(), false);
-  for (std::size_t b = 0; b < segments.size(); ++b) {
-    const PlaneSegment& lo = segments[b];
-    if (lo.kind != SegmentClass::kHorizontal || lo.is_floor || lo.is_ceiling || lo.extent[0] <= 0) continue;
-    for (const auto& hi : segments) {
-      if (&hi == &lo || hi.kind != SegmentClass::kHorizontal || hi.is_ceiling || hi.is_floor) continue;
-      const double gap = hi.height - lo.height;
-      if (gap <= 0 || gap > 0.15 * hi.height) continue;
-      const double reach = 0.25 * std::min(hi.extent[0], lo.extent[0]);
-      if ((hi.centroid - lo.centroid).head<2>().norm() > reach) continue;
-      if (std::abs(hi.extent[0] - lo.extent[0]) > 0.3 * hi.extent[0] || std::abs(hi.extent[1] - lo.extent[1]) > 0.3 * hi.extent[1])
-        continue;
-      underside[b] = true;
-      break;
-    }
-  }
-
-  // Candidate observations: horizontal surfaces above the floor, and floor-standing doors.
-  std::vector<Observation> obs;
-  std::vector<bool> is_door;
-  std::size_t horizontal = 0;
-  for (std::size_t si = 0; si < segments.size(); ++si) {
-    const PlaneSegment& s = segments[si];
-    if (s.is_floor || s.is_ceiling || s.num_points < opt.min_points || underside[si]) continue;
-    Observation o;
-    o.segment = s.id;
-    o.weight = std::min(1.0, static_cast<double>(s.num_points) / opt.min_weight_points);
-    o.points = static_cast<double>(s.num_points);
-    if (s.kind == SegmentClass::kHorizontal && s.height > 0) {
-      if (ctx.ceiling_height > 0 && s.height > 0.97 * ctx.ceiling_height) continue;
-      o.height = s.height;
-      o.length = s.extent[0];
-      o.width = s.extent[1];
-      o.meas = std::min(0.05, 0.5 * s.height_spread / s.height) + 0.002;
-      obs.push_back(o);
-      is_door.push_back(false);
-      ++horizontal;
-    } else if (want_doors && s.kind == SegmentClass::kVertical && s.extent[1] > 0) {
-      // Door leaf: taller than wide (2-3.5 x), standing on the floor, below the ceiling.
-      const double tall = s.extent[0], wide = s.extent[1];
-      const double top = s.centroid.z() + 0.5 * tall, bottom = s.centroid.z() - 0.5 * tall;
-      if (tall / wide < 1.9 || tall / wide > 3.5 || std::abs(bottom) > 0.05 * top) continue;
-      if (ctx.ceiling_height > 0 && top > 0.93 * ctx.ceiling_height) continue;
-      o.height = top;
-      o.meas = 0.01;
-      obs.push_back(o);
-      is_door.push_back(true);
-    }
-  }
-  if (horizontal == 0)
-    throw Error(ErrorKind::kScaleUndetermined,
-                "scale undetermined: no horizontal surfaces above the floor (seats, table tops, counters) were found");
-  for (auto& o : obs) o.log_h = std::log(o.height);
-
-  // Doors are matched only against door priors: their log heights and the door components
-  // are shifted far away, so one mixture holds both kinds and they never mix.
-  constexpr double kShift = 100.0;
-  std::vector<Observation> all;
-  std::vector<Component> all_comps = horizontal_comps;
-  bool doors = false;
-  for (std::size_t i = 0; i < obs.size(); ++i)
-    if (!is_door[i]) all.push_back(obs[i]);
-  if (!door_comps.empty()) {
-    for (std::size_t i = 0; i < obs.size(); ++i)
-      if (is_door[i]) {
-        Observation o = obs[i];
-        o.log_h += kShift;
-        all.push_back(o);
-        doors = true;
-      }
-    for (auto c : door_comps) {
-      c.log_mean += kShift;
-      all_comps.push_back(c);
-    }
-  }
-  const Mixture mix(all, all_comps, priors.background_weight);
-
-  // Grid over u covering every candidate alignment of an observation with a prior of its kind.
-  double umin = std::numeric_limits<double>::max(), umax = -umin;
-  for (const auto& o : all)
-    for (const auto& c : all_comps) {
-      const double d = c.log_mean - o.log_h;
-      if (std::abs(d) > kShift / 2) continue;
-      umin = std::min(umin, d);
-      umax = std::max(umax, d);
-    }
-  (void)doors;
-  umin -= 0.3;
-  umax += 0.3;
-
-  std::vector<double> heights_cam = ctx.camera_heights;
-  double median_camera = 0;
-  heights_cam.erase(std::remove_if(heights_cam.begin(), heights_cam.end(), [](double h) { return !(h > 0); }),
-                    heights_cam.end());
-  if (heights_cam.size() >= 3) {
-    std::nth_element(heights_cam.begin(), heights_cam.begin() + heights_cam.size() / 2, heights_cam.end());
-    median_camera = heights_cam[heights_cam.size() / 2];
-  }
-  const std::string partial_seen =
-      "the floor was seen only in parts (" + Fmt(100 * ctx.floor_share, 2) + " % of the cloud)";
-  if (partial_floor) {
-    // Only scales that put the cameras where hand-held cameras are held above a floor.
-    const double lo = median_camera > 0 ? std::log(opt.min_camera_height_m / median_camera) : umax;
-    const double hi = median_camera > 0 ? std::log(opt.max_camera_height_m / median_camera) : umin;
-    umin = std::max(umin, lo);
-    umax = std::min(umax, hi);
-    if (!(umax > umin))
-      throw Error(ErrorKind::kScaleUndetermined,
-                  "scale undetermined: " + partial_seen + " and no furniture scale puts the cameras " +
-                      Fmt(opt.min_camera_height_m) + "-" + Fmt(opt.max_camera_height_m) + " m above it");
-  }
-  const double step = std::max(opt.grid_step, (umax - umin) / 200000.0);
-  const std::size_t n = static_cast<std::size_t>(std::ceil((umax - umin) / step)) + 1;
-
-  const double base = mix.BackgroundLogLikelihood();
-  std::vector<double> lp(n), room(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double u = umin + step * static_cast<double>(i);
-    room[i] = opt.use_room_priors ? RoomLogPrior(u, ctx, median_camera) : 0.0;
-    lp[i] = mix.LogLikelihood(u) + room[i];
-  }
-
-  // Local maxima, merged unless separated by a valley of at least 1 nat.
+// Local maxima that furniture explains, merged unless separated by a valley of at least 1 nat.
+std::vector<std::size_t> FindPeaks(const Profile& p) {
+  const std::vector<double>& lp = p.lp;
   std::vector<std::size_t> peaks;
-  for (std::size_t i = 1; i + 1 < n; ++i)
-    if (lp[i] > lp[i - 1] && lp[i] >= lp[i + 1] && lp[i] - room[i] - base > 1.0) peaks.push_back(i);
+  for (std::size_t i = 1; i + 1 < lp.size(); ++i)
+    if (lp[i] > lp[i - 1] && lp[i] >= lp[i + 1] && lp[i] - p.room[i] - p.base > 1.0) peaks.push_back(i);
   bool merged = true;
   while (merged && peaks.size() > 1) {
     merged = false;
-    for (std::size_t p = 0; p + 1 < peaks.size(); ++p) {
-      const std::size_t a = peaks[p], b = peaks[p + 1];
+    for (std::size_t k = 0; k + 1 < peaks.size(); ++k) {
+      const std::size_t a = peaks[k], b = peaks[k + 1];
       const double valley = *std::min_element(lp.begin() + a, lp.begin() + b + 1);
       if (valley > std::min(lp[a], lp[b]) - 1.0) {
-        peaks.erase(peaks.begin() + (lp[a] >= lp[b] ? p + 1 : p));
+        peaks.erase(peaks.begin() + (lp[a] >= lp[b] ? k + 1 : k));
         merged = true;
         break;
       }
     }
   }
-  if (peaks.empty()) {
-    std::string hs;
-    int shown = 0;
-    for (const auto& o : obs)
-      if (shown++ < 8) hs += (hs.empty() ? "" : ", ") + Fmt(o.height);
-    throw Error(ErrorKind::kScaleUndetermined,
-                "scale undetermined: " +
-                    (partial_floor ? partial_seen + " and, at the scales that put the cameras " +
-                                         Fmt(opt.min_camera_height_m) + "-" + Fmt(opt.max_camera_height_m) +
-                                         " m above it, "
-                                   : std::string()) +
-                    "no two segment heights fit the furniture priors at one scale (" +
-                    std::to_string(obs.size()) + " horizontal segments at heights " + hs + " model units)");
-  }
+  return peaks;
+}
 
-  // Posterior share of each mode: furniture-explained mass in its basin.
+[[noreturn]] void ThrowNoFit(const std::vector<Observation>& obs, const ScaleContext& ctx, const ScaleOptions& opt,
+                             bool partial_floor) {
+  std::string hs;
+  int shown = 0;
+  for (const auto& o : obs)
+    if (shown++ < 8) hs += (hs.empty() ? "" : ", ") + Fmt(o.height);
+  throw Error(ErrorKind::kScaleUndetermined,
+              "scale undetermined: " +
+                  (partial_floor ? PartialFloorSeen(ctx) + " and, at the scales that put the cameras " + CameraWindow(opt) +
+                                       " above it, "
+                                 : std::string()) +
+                  "no two segment heights fit the furniture priors at one scale (" + std::to_string(obs.size()) +
+                  " horizontal segments at heights " + hs + " model units)");
+}
+
+// Posterior share of each mode (unnormalised): furniture-explained mass in its basin.
+std::vector<double> ModeMasses(const Profile& p, const std::vector<std::size_t>& peaks) {
+  const std::vector<double>& lp = p.lp;
   const double top = *std::max_element(lp.begin(), lp.end());
   std::vector<double> mass(peaks.size(), 0.0);
-  for (std::size_t p = 0; p < peaks.size(); ++p) {
-    std::size_t lo = 0, hi = n - 1;
-    if (p > 0) lo = std::min_element(lp.begin() + peaks[p - 1], lp.begin() + peaks[p] + 1) - lp.begin();
-    if (p + 1 < peaks.size()) hi = std::min_element(lp.begin() + peaks[p], lp.begin() + peaks[p + 1] + 1) - lp.begin();
-    for (std::size_t i = lo; i <= hi; ++i) mass[p] += std::max(0.0, std::exp(lp[i] - top) - std::exp(base + room[i] - top));
+  for (std::size_t k = 0; k < peaks.size(); ++k) {
+    std::size_t lo = 0, hi = lp.size() - 1;
+    if (k > 0) lo = std::min_element(lp.begin() + peaks[k - 1], lp.begin() + peaks[k] + 1) - lp.begin();
+    if (k + 1 < peaks.size()) hi = std::min_element(lp.begin() + peaks[k], lp.begin() + peaks[k + 1] + 1) - lp.begin();
+    for (std::size_t i = lo; i <= hi; ++i) mass[k] += std::max(0.0, std::exp(lp[i] - top) - std::exp(p.base + p.room[i] - top));
   }
+  return mass;
+}
+
+// Up to 6 modes by posterior share into `modes`, best first; returns the best one refined.
+Refined RankModes(const Mixture& mix, const std::vector<FurniturePrior>& classes, const Grid& grid,
+                  const std::vector<std::size_t>& peaks, const std::vector<double>& mass, const ScaleOptions& opt,
+                  std::vector<ScaleMode>& modes) {
   double total = 0;
   for (double m : mass) total += m;
   std::vector<std::size_t> order(peaks.size());
-  for (std::size_t p = 0; p < order.size(); ++p) order[p] = p;
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return mass[a] > mass[b]; });
-
-  ScaleEstimate est;
-  est.region = priors.region;
   Refined best;
   for (std::size_t rank = 0; rank < order.size() && rank < 6; ++rank) {
-    const std::size_t p = order[rank];
-    const double share = total > 0 ? mass[p] / total : 0;
+    const std::size_t k = order[rank];
+    const double share = total > 0 ? mass[k] / total : 0;
     if (rank > 0 && share < 0.005) break;
-    const double u0 = umin + step * static_cast<double>(peaks[p]);
-    const Refined r = RefineMode(mix, classes, u0, opt.class_correlation);
+    const double u0 = grid.U(peaks[k]);
+    const Refined r = scale_internal::RefineMode(mix, u0, opt.class_correlation);
     if (rank == 0) best = r;
     ScaleMode m;
     m.scale = std::exp(rank == 0 ? r.u : u0);
     m.posterior = share;
     m.assigned = r.assigned;
-    m.explanation = Explain(mix, classes, r.assignment);
-    est.modes.push_back(m);
+    m.explanation = scale_internal::Explain(mix, classes, r.assignment);
+    modes.push_back(m);
   }
-  // Undetermined: too little evidence, or several scales explain the heights about equally.
+  return best;
+}
+
+// Undetermined: too little evidence, or several scales explain the heights about equally.
+void CheckDecided(const Refined& best, const std::vector<ScaleMode>& modes, const ScaleOptions& opt) {
   if (best.assigned < opt.min_assigned) {
     throw Error(ErrorKind::kScaleUndetermined,
                 "scale undetermined: only " + std::to_string(best.assigned) + " segment" +
-                    (best.assigned == 1 ? "" : "s") + " fit a furniture class (" + est.modes[0].explanation +
+                    (best.assigned == 1 ? "" : "s") + " fit a furniture class (" + modes[0].explanation +
                     "); at least " + std::to_string(opt.min_assigned) + " are needed");
   }
-  if (est.modes[0].posterior < opt.min_mode_posterior) {
+  if (modes[0].posterior < opt.min_mode_posterior) {
     std::string alts;
-    for (std::size_t i = 0; i < est.modes.size() && i < 3; ++i)
-      alts += (alts.empty() ? "" : "; ") + Fmt(est.modes[i].scale, 4) + " (p " + Fmt(est.modes[i].posterior, 2) +
-              ", " + est.modes[i].explanation + ")";
+    for (std::size_t i = 0; i < modes.size() && i < 3; ++i)
+      alts += (alts.empty() ? "" : "; ") + Fmt(modes[i].scale, 4) + " (p " + Fmt(modes[i].posterior, 2) + ", " +
+              modes[i].explanation + ")";
     throw Error(ErrorKind::kScaleUndetermined,
                 "scale undetermined: the heights fit several scales about equally (" + alts +
                     "); a second kind of furniture would decide");
   }
+}
 
-  est.scale = std::exp(best.u);
-  if (partial_floor) {
-    // The refined mode can drift just outside the window the search was limited to.
-    const double cam_m = median_camera * est.scale;
-    if (!(cam_m >= opt.min_camera_height_m && cam_m <= opt.max_camera_height_m))
-      throw Error(ErrorKind::kScaleUndetermined,
-                  "scale undetermined: " + partial_seen + " and the cameras at the best scale (" + est.modes[0].explanation +
-                      ") stand " + Fmt(cam_m) + " m above it, not where hand-held cameras are held (" +
-                      Fmt(opt.min_camera_height_m) + "-" + Fmt(opt.max_camera_height_m) + " m)");
-    est.warnings.push_back(partial_seen + "; taken as the floor because the cameras stand " + Fmt(cam_m) + " m above it");
-  }
-  est.rel_sigma = best.rel_sigma;
-  est.lo95 = std::exp(best.u - 1.959963984540054 * best.rel_sigma);
-  est.hi95 = std::exp(best.u + 1.959963984540054 * best.rel_sigma);
-  for (std::size_t i = 0; i < all.size(); ++i) {
+// A partial floor counts only when the cameras at the estimated scale stand where hand-held
+// cameras are held (the refined mode can drift just outside the window the search was limited
+// to); returns the warning that says so.
+std::string CheckCamerasAboveFloor(const ScaleContext& ctx, const ScaleOptions& opt, double median_camera, double scale,
+                                   const std::string& explanation) {
+  const double cam_m = median_camera * scale;
+  if (!(cam_m >= opt.min_camera_height_m && cam_m <= opt.max_camera_height_m))
+    throw Error(ErrorKind::kScaleUndetermined,
+                "scale undetermined: " + PartialFloorSeen(ctx) + " and the cameras at the best scale (" + explanation +
+                    ") stand " + Fmt(cam_m) + " m above it, not where hand-held cameras are held (" + CameraWindow(opt) +
+                    ")");
+  return PartialFloorSeen(ctx) + "; taken as the floor because the cameras stand " + Fmt(cam_m) + " m above it";
+}
+
+// Every candidate segment with its class at the best mode (or background) and its weight.
+std::vector<ScaleEvidence> Evidence(const Mixture& mix, const std::vector<FurniturePrior>& classes, const Refined& best,
+                                    double scale) {
+  std::vector<ScaleEvidence> out;
+  for (std::size_t i = 0; i < mix.obs().size(); ++i) {
+    const Observation& o = mix.obs()[i];
     ScaleEvidence e;
-    e.segment = all[i].segment;
-    e.height_model = all[i].height;
-    e.height_m = all[i].height * est.scale;
+    e.segment = o.segment;
+    e.height_model = o.height;
+    e.height_m = o.height * scale;
     const int a = best.assignment[i];
     if (a >= 0) {
-      const Component& c = all_comps[a];
+      const Component& c = mix.comps()[a];
       e.cls = classes[c.cls].name;
       e.prior_mean_m = c.mean;
       e.prior_sigma_m = c.sd;
@@ -480,8 +264,36 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
     } else {
       e.cls = "background";
     }
-    est.evidence.push_back(e);
+    out.push_back(e);
   }
+  return out;
+}
+
+}  // namespace
+
+ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const ScaleContext& ctx,
+                            const PriorTable& priors, const ScaleOptions& opt) {
+  const bool partial_floor = UsesPartialFloor(ctx, opt);
+  const ClassComponents cc = scale_internal::EnabledComponents(priors);
+  const Candidates cand = scale_internal::FindCandidates(segments, ctx, opt, !cc.doors.empty());
+  const Mixture mix = scale_internal::BuildMixture(cand, cc, priors.background_weight);
+  const double median_camera = MedianCameraHeight(ctx);
+  const Grid grid = SearchGrid(mix, ctx, opt, partial_floor, median_camera);
+  const Profile profile = LogPosterior(mix, grid, ctx, opt, median_camera);
+  const std::vector<std::size_t> peaks = FindPeaks(profile);
+  if (peaks.empty()) ThrowNoFit(cand.obs, ctx, opt, partial_floor);
+
+  ScaleEstimate est;
+  est.region = priors.region;
+  const Refined best = RankModes(mix, cc.classes, grid, peaks, ModeMasses(profile, peaks), opt, est.modes);
+  CheckDecided(best, est.modes, opt);
+  est.scale = std::exp(best.u);
+  if (partial_floor)
+    est.warnings.push_back(CheckCamerasAboveFloor(ctx, opt, median_camera, est.scale, est.modes[0].explanation));
+  est.rel_sigma = best.rel_sigma;
+  est.lo95 = std::exp(best.u - kZ95 * best.rel_sigma);
+  est.hi95 = std::exp(best.u + kZ95 * best.rel_sigma);
+  est.evidence = Evidence(mix, cc.classes, best, est.scale);
   return est;
 }
 

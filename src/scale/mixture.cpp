@@ -1,0 +1,264 @@
+// The mixture over u = log s: its observations (segment heights) and components (class priors,
+// or their marks) from the segments and the priors table, its likelihood, in which each height
+// is a component at the candidate scale or background, and the per-class refinement of one mode.
+#include "mixture.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <utility>
+
+#include "metricsfm/error.hpp"
+
+namespace metricsfm::scale_internal {
+namespace {
+
+// Background: uniform in log height over 5 cm - 5 m (shelves, clutter, windowsills, ...).
+constexpr double kBackgroundLogSpan = 4.605170185988091;  // log(5 / 0.05)
+constexpr double kGate = 3.0;  // a segment is assigned only within 3 sigma of a prior
+// A segment smaller than 0.75 x a class's min_size at the candidate scale (occlusion allowed
+// for) is unlikely to be that class: its density is multiplied by 0.02.
+constexpr double kSizeSlack = 0.75;
+// Occlusion only makes a surface smaller; it reads larger than its object only by a rim of edge
+// points, so the largest plausible size gets a slack of its own.
+constexpr double kMaxSizeSlack = 0.9;
+const double kLogSmall = std::log(0.02);
+
+// log of the size factor of observation o for component c at scale exp(u).
+double SizeTerm(const Observation& o, const Component& c, double s) {
+  if (o.length <= 0) return 0;
+  if (o.length * s < kSizeSlack * c.min_length || o.width * s < kSizeSlack * c.min_width) return kLogSmall;
+  if (c.max_length > 0 && (o.length * s > c.max_length / kMaxSizeSlack || o.width * s > c.max_width / kMaxSizeSlack))
+    return kLogSmall;
+  return 0;
+}
+
+double LogNormalPdf(double x, double m, double s) {
+  const double z = (x - m) / s;
+  return -0.5 * z * z - std::log(s * std::sqrt(2 * std::numbers::pi));
+}
+
+// The underside of a slab (a table top seen from below, as laser scans and low cameras see it)
+// is a horizontal segment just below a top of the same footprint: not a furniture height.
+std::vector<bool> FindUndersides(const std::vector<PlaneSegment>& segments) {
+  std::vector<bool> underside(segments.size(), false);
+  for (std::size_t b = 0; b < segments.size(); ++b) {
+    const PlaneSegment& lo = segments[b];
+    if (lo.kind != SegmentClass::kHorizontal || lo.is_floor || lo.is_ceiling || lo.extent[0] <= 0) continue;
+    for (const auto& hi : segments) {
+      if (&hi == &lo || hi.kind != SegmentClass::kHorizontal || hi.is_ceiling || hi.is_floor) continue;
+      const double gap = hi.height - lo.height;
+      if (gap <= 0 || gap > 0.15 * hi.height) continue;
+      const double reach = 0.25 * std::min(hi.extent[0], lo.extent[0]);
+      if ((hi.centroid - lo.centroid).head<2>().norm() > reach) continue;
+      if (std::abs(hi.extent[0] - lo.extent[0]) > 0.3 * hi.extent[0] || std::abs(hi.extent[1] - lo.extent[1]) > 0.3 * hi.extent[1])
+        continue;
+      underside[b] = true;
+      break;
+    }
+  }
+  return underside;
+}
+
+
+}  // namespace
+
+// The enabled classes and their mixture components: one per class, or one per mark.
+ClassComponents EnabledComponents(const PriorTable& priors) {
+  ClassComponents out;
+  std::vector<FurniturePrior>& classes = out.classes;
+  for (const auto& c : priors.classes)
+    if (c.enabled && c.surface != PriorSurface::kPoint) classes.push_back(c);
+  double total_w = 0;
+  for (const auto& c : classes) total_w += c.weight;
+  if (classes.empty() || total_w <= 0) throw Error(ErrorKind::kScaleUndetermined, "scale undetermined: no furniture class is enabled");
+  for (std::size_t k = 0; k < classes.size(); ++k) {
+    const FurniturePrior& c = classes[k];
+    const double pi = (1 - priors.background_weight) * c.weight / total_w;
+    auto& comps = c.surface == PriorSurface::kVerticalTop ? out.doors : out.horizontal;
+    if (c.marks.empty()) {
+      comps.push_back({static_cast<int>(k), c.mean, c.sd, std::log(c.mean), c.sd / c.mean, pi, c.min_length, c.min_width,
+                       c.max_length, c.max_width});
+    } else {
+      for (double m : c.marks)
+        comps.push_back({static_cast<int>(k), m, c.mark_sd, std::log(m), c.mark_sd / m, pi / c.marks.size(), c.min_length,
+                         c.min_width, c.max_length, c.max_width});
+    }
+  }
+  return out;
+}
+
+// Candidate observations: horizontal surfaces above the floor, and floor-standing doors.
+Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const ScaleContext& ctx, const ScaleOptions& opt,
+                          bool want_doors) {
+  const std::vector<bool> underside = FindUndersides(segments);
+  Candidates out;
+  std::size_t horizontal = 0;
+  for (std::size_t si = 0; si < segments.size(); ++si) {
+    const PlaneSegment& s = segments[si];
+    if (s.is_floor || s.is_ceiling || s.num_points < opt.min_points || underside[si]) continue;
+    Observation o;
+    o.segment = s.id;
+    o.weight = std::min(1.0, static_cast<double>(s.num_points) / opt.min_weight_points);
+    o.points = static_cast<double>(s.num_points);
+    if (s.kind == SegmentClass::kHorizontal && s.height > 0) {
+      if (ctx.ceiling_height > 0 && s.height > 0.97 * ctx.ceiling_height) continue;
+      o.height = s.height;
+      o.length = s.extent[0];
+      o.width = s.extent[1];
+      o.meas = std::min(0.05, 0.5 * s.height_spread / s.height) + 0.002;
+      out.obs.push_back(o);
+      out.is_door.push_back(false);
+      ++horizontal;
+    } else if (want_doors && s.kind == SegmentClass::kVertical && s.extent[1] > 0) {
+      // Door leaf: taller than wide (2-3.5 x), standing on the floor, below the ceiling.
+      const double tall = s.extent[0], wide = s.extent[1];
+      const double top = s.centroid.z() + 0.5 * tall, bottom = s.centroid.z() - 0.5 * tall;
+      if (tall / wide < 1.9 || tall / wide > 3.5 || std::abs(bottom) > 0.05 * top) continue;
+      if (ctx.ceiling_height > 0 && top > 0.93 * ctx.ceiling_height) continue;
+      o.height = top;
+      o.meas = 0.01;
+      out.obs.push_back(o);
+      out.is_door.push_back(true);
+    }
+  }
+  if (horizontal == 0)
+    throw Error(ErrorKind::kScaleUndetermined,
+                "scale undetermined: no horizontal surfaces above the floor (seats, table tops, counters) were found");
+  for (auto& o : out.obs) o.log_h = std::log(o.height);
+  return out;
+}
+
+// One mixture over both kinds: horizontal observations first, then the doors shifted by kDoorShift
+// (only when door priors are enabled).
+Mixture BuildMixture(const Candidates& cand, const ClassComponents& cc, double background_weight) {
+  std::vector<Observation> all;
+  std::vector<Component> all_comps = cc.horizontal;
+  for (std::size_t i = 0; i < cand.obs.size(); ++i)
+    if (!cand.is_door[i]) all.push_back(cand.obs[i]);
+  if (!cc.doors.empty()) {
+    for (std::size_t i = 0; i < cand.obs.size(); ++i)
+      if (cand.is_door[i]) {
+        Observation o = cand.obs[i];
+        o.log_h += kDoorShift;
+        all.push_back(o);
+      }
+    for (auto c : cc.doors) {
+      c.log_mean += kDoorShift;
+      all_comps.push_back(c);
+    }
+  }
+  return Mixture(all, all_comps, background_weight);
+}
+
+Mixture::Mixture(std::vector<Observation> obs, std::vector<Component> comps, double background_weight)
+    : obs_(std::move(obs)), comps_(std::move(comps)), log_bg_(std::log(background_weight / kBackgroundLogSpan)) {}
+
+double Mixture::Sd(const Observation& o, const Component& c) const {
+  return std::sqrt(c.rel_sd * c.rel_sd + o.meas * o.meas);
+}
+
+double Mixture::LogLikelihood(double u) const {
+  double sum = 0;
+  std::vector<double> terms(comps_.size());
+  const double s = std::exp(u);
+  for (const auto& o : obs_) {
+    double best = log_bg_;
+    for (std::size_t j = 0; j < comps_.size(); ++j) {
+      const Component& c = comps_[j];
+      terms[j] = std::log(c.pi) + LogNormalPdf(u + o.log_h, c.log_mean, Sd(o, c)) + SizeTerm(o, c, s);
+      best = std::max(best, terms[j]);
+    }
+    double acc = std::exp(log_bg_ - best);
+    for (double t : terms) acc += std::exp(t - best);
+    sum += o.weight * (best + std::log(acc));
+  }
+  return sum;
+}
+
+double Mixture::BackgroundLogLikelihood() const {
+  double sum = 0;
+  for (const auto& o : obs_) sum += o.weight * log_bg_;
+  return sum;
+}
+
+int Mixture::Assign(std::size_t i, double u) const {
+  const Observation& o = obs_[i];
+  int best = -1;
+  double best_t = log_bg_;
+  for (std::size_t j = 0; j < comps_.size(); ++j) {
+    const Component& c = comps_[j];
+    const double s = Sd(o, c);
+    if (std::abs(u + o.log_h - c.log_mean) > kGate * s) continue;
+    const double t = std::log(c.pi) + LogNormalPdf(u + o.log_h, c.log_mean, s) + SizeTerm(o, c, std::exp(u));
+    if (t > best_t) {
+      best_t = t;
+      best = static_cast<int>(j);
+    }
+  }
+  return best;
+}
+
+Refined RefineMode(const Mixture& mix, double u0, double rho) {
+  Refined r;
+  r.u = u0;
+  const auto& obs = mix.obs();
+  for (int iter = 0; iter < 20; ++iter) {
+    std::vector<int> assign(obs.size());
+    for (std::size_t i = 0; i < obs.size(); ++i) assign[i] = mix.Assign(i, r.u);
+    // Groups: one per component (a class, or one of its marks).
+    std::map<int, ClassGroup> groups;
+    std::map<int, std::vector<std::size_t>> members;
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      if (assign[i] < 0) continue;
+      const Component& c = mix.comps()[assign[i]];
+      ClassGroup& g = groups[assign[i]];
+      g.prior_mean = c.mean;
+      g.prior_sd = c.sd;
+      g.heights.push_back(obs[i].height);
+      g.weights.push_back(obs[i].weight * std::sqrt(obs[i].points));
+      g.meas_rel_sd.push_back(obs[i].meas);
+      members[assign[i]].push_back(i);
+    }
+    if (groups.empty()) {
+      r.assignment = assign;
+      r.assigned = 0;
+      return r;
+    }
+    std::vector<ClassGroup> list;
+    std::vector<int> keys;
+    for (auto& [k, g] : groups) {
+      keys.push_back(k);
+      list.push_back(g);
+    }
+    const CombinedScale cs = CombineClassGroups(list, rho);
+    const double u_new = std::log(cs.scale);
+    r.obs_weight.assign(obs.size(), 0.0);
+    for (std::size_t g = 0; g < keys.size(); ++g) {
+      double n = 0;
+      for (std::size_t i : members[keys[g]]) n += obs[i].weight * std::sqrt(obs[i].points);
+      for (std::size_t i : members[keys[g]])
+        r.obs_weight[i] = cs.group_weight[g] * obs[i].weight * std::sqrt(obs[i].points) / n;
+    }
+    // Classes that disagree more than their priors allow widen the interval (Birge ratio).
+    r.rel_sigma = cs.rel_sigma * (cs.dof > 0 ? std::sqrt(std::max(1.0, cs.chi2 / cs.dof)) : 1.0);
+    const bool settled = assign == r.assignment && std::abs(u_new - r.u) < 1e-9;
+    r.assignment = assign;
+    r.u = u_new;
+    r.assigned = static_cast<int>(std::count_if(assign.begin(), assign.end(), [](int a) { return a >= 0; }));
+    if (settled) break;
+  }
+  return r;
+}
+
+std::string Explain(const Mixture& mix, const std::vector<FurniturePrior>& classes, const std::vector<int>& assignment) {
+  std::map<std::string, int> counts;
+  for (int a : assignment)
+    if (a >= 0) ++counts[classes[mix.comps()[a].cls].name];
+  std::string s;
+  for (const auto& [name, n] : counts) s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + name;
+  return s.empty() ? "nothing" : s;
+}
+
+}  // namespace metricsfm::scale_internal
