@@ -1,4 +1,4 @@
-// Metric scale from furniture heights (issue #6): the priors table and the estimator.
+// Metric scale from furniture heights: the priors table and the estimator.
 //
 // The estimator works on the segments of an aligned cloud (z up, floor at z = 0, model units)
 // and finds the scale s (metres per model unit) under which the horizontal surfaces are the
@@ -139,12 +139,5 @@ struct CombinedScale {
 // (sum w)^2 / sum w^2. The estimator weighs a segment by sqrt(points): larger surfaces are
 // measured better and are less often fragments. Empty groups are skipped; throws kScaleUndetermined if all are.
 CombinedScale CombineClassGroups(const std::vector<ClassGroup>& groups, double class_correlation);
-
-// The thesis's own averaging (Kadamen 2015, Tables 4.1 and 4.3): per class, scale = average
-// measured height / reference height; per room, the mean of its classes' scales; overall, the
-// mean of the rooms. (That "scale" is model/metric, the inverse of ours.)
-double ThesisClassScale(double measured_height, double reference_height);
-double ThesisRoomScale(const std::vector<std::pair<double, double>>& measured_and_reference);
-double ThesisOverallScale(const std::vector<double>& room_scales);
 
 }  // namespace metricsfm

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "metricsfm/scale.hpp"
+#include "thesis_reference.hpp"
 
 namespace metricsfm {
 namespace {

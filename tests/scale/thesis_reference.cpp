@@ -1,7 +1,7 @@
-// The thesis's averaging, kept as a regression target (tests/scale/test_thesis.cpp pins its
-// Tables 4.1 and 4.3): arithmetic means of ratios, per room and over rooms.
+// The thesis's averaging: arithmetic means of ratios, per room and over rooms.
+#include "thesis_reference.hpp"
+
 #include "metricsfm/error.hpp"
-#include "metricsfm/scale.hpp"
 
 namespace metricsfm {
 
