@@ -1,4 +1,4 @@
-// Evaluation of a metric model against a laser scan and/or reference camera poses (issue #7).
+// Evaluation of a metric model against a laser scan and/or reference camera poses.
 //
 // The model is never rescaled before it is scored: it is registered to the reference by a
 // rigid motion only (from reference poses, a given transform, or FPFH + RANSAC), refined by
@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -21,6 +22,8 @@
 #include "metricsfm/similarity.hpp"
 
 namespace metricsfm {
+
+class Progress;
 
 // ---------------------------------------------------------------------------------------------
 // Top-level entry: `metricsfm evaluate`.
@@ -73,6 +76,27 @@ struct HeightComparison {
   double reference_m = std::numeric_limits<double>::quiet_NaN();  // same surface in the reference
 };
 
+// The distributions eval.json holds for the plots of report.html.
+struct EvalPlots {
+  // Distances (clouds only): counts per distance_bin_m up to distance_max_m, and the share within
+  // k * cumulative_step_m for k = 1..cumulative_steps (accuracy: of the model's points to the
+  // reference; completeness: of the reference's points to the model).
+  double distance_bin_m = 0.01, distance_max_m = 0.5;
+  std::vector<double> histogram_model_to_reference, histogram_reference_to_model;
+  double cumulative_step_m = 0.005;
+  std::size_t cumulative_steps = 100;
+  std::vector<double> cumulative_accuracy, cumulative_completeness;
+  // Heights: the model's upward-facing points per height_bin_m from 0 to height_max_m, and the
+  // furniture classes the scale estimate used (its evidence of weight > 0).
+  double height_bin_m = 0.02, height_max_m = 3.0;
+  std::vector<double> height_counts;
+  struct Class {
+    std::string cls;
+    double height_m = 0, prior_mean_m = 0;
+  };
+  std::vector<Class> height_classes;
+};
+
 struct EvalResult {
   std::string alignment;          // "poses", "transform", "features", "identity"
   Eigen::Matrix4d model_to_reference = Eigen::Matrix4d::Identity();  // rigid, the scored registration
@@ -104,14 +128,19 @@ struct EvalResult {
   std::vector<std::string> warnings;
   double icp_rms_m = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::pair<std::string, double>> step_seconds;  // load_model, initial_alignment, ... (wall time)
-  double seconds = 0;
-  std::filesystem::path out_dir;  // where eval.json, distances.ply and report.html were written
+  double seconds = 0;  // wall time: Evaluate's with loading, EvaluateInputs' its own
+  EvalPlots plots;
+  PointCloud scored_model;  // clouds only: the model as scored, in the reference frame, with a "distance" field
+  std::filesystem::path out_dir;  // where Evaluate wrote eval.json, distances.ply and report.html
 };
 
 // Reads the model and the references named by `options`, registers, scores, and writes
 // <out>/eval.json, <out>/distances.ply (the model with a "distance" scalar field, in the
 // reference frame) and <out>/report.html. Throws kUsage for missing options, kBadInput for
 // unreadable, empty, mis-scaled (millimetres) or non-overlapping inputs, naming the file.
+// With a workspace: scores WS/metric/ unless --model/--cloud are given, reports the scale
+// stage's record, writes to WS/eval/ by default and then records the stage in WS/report.json.
+// It is LoadEvalInputs, EvaluateInputs and WriteEvalOutputs (below) in turn.
 EvalResult Evaluate(const EvalOptions& options);
 
 // Helpers for the command line.
@@ -197,5 +226,59 @@ void EstimateNormals(PointCloud& cloud, double radius, int threads = 0);
 // Throws kBadInput when no consistent alignment is found.
 Eigen::Matrix4d AlignByFeatures(const PointCloud& model, const PointCloud& reference, double voxel,
                                 int threads = 0);
+
+// ---------------------------------------------------------------------------------------------
+// Evaluate's three parts: loading, the evaluation of loaded data (no files read or written), and
+// writing.
+
+// The scale stage's record beside the model, as JSON texts ("" = absent): eval.json reports the
+// furniture heights of its evidence against the reference, and copies the estimate and the run's
+// stages.
+struct EvalRecord {
+  std::string transform_json;  // the estimate and its evidence (transform.json)
+  std::string segments_json;   // the aligned segments, for the evidence's centroids (segments.json)
+  std::string report_json;     // the run's stages (report.json)
+  std::vector<std::string> warnings;  // files there but not readable JSON (then ignored)
+};
+
+struct EvalInputs {
+  // The model, in metres: its points (from cloud_file, else the COLMAP model's) and its cameras.
+  std::filesystem::path cloud_file;  // "" = the points of the COLMAP model
+  std::filesystem::path model_dir;   // the COLMAP model, "" = none (then no cameras)
+  PointCloud cloud;
+  std::vector<std::pair<std::string, Eigen::Vector3d>> centres;  // image name, camera centre
+  std::map<std::string, Eigen::Matrix3d> world_to_cam;            // camera rotations by image name
+  // The references. Their file names only name them in messages and eval.json.
+  bool has_reference = false;
+  std::filesystem::path reference_file;
+  PointCloud reference;  // in metres: reference_unit_scale applied
+  double reference_unit_scale = 1;
+  bool has_reference_poses = false;
+  std::filesystem::path reference_poses_file;
+  std::vector<ReferencePose> reference_poses;
+  EvalRecord record;
+  std::vector<std::string> warnings;                          // from loading (reference units)
+  std::vector<std::pair<std::string, double>> step_seconds;  // load_model, load_reference
+};
+
+// Reads options.model_dir and/or options.cloud, options.reference (turned into metres, see
+// EvalOptions::reference_unit_scale) and options.reference_poses; the record is left empty (see
+// ReadEvalRecord). Throws kUsage without a model, kBadInput for unreadable, empty or mis-scaled
+// inputs, naming the file. Advances `progress` twice.
+EvalInputs LoadEvalInputs(const EvalOptions& options, Progress* progress = nullptr);
+// The record from its three files; each may be absent.
+EvalRecord ReadEvalRecord(const std::filesystem::path& transform_json, const std::filesystem::path& segments_json,
+                          const std::filesystem::path& report_json);
+
+// Registers and scores loaded inputs with the settings of `options` (none of its paths):
+// kUsage without a reference or with an initial alignment the inputs cannot give, kBadInput
+// when too few poses match or the clouds do not overlap. Advances `progress` three times.
+EvalResult EvaluateInputs(const EvalInputs& inputs, const EvalOptions& options, Progress* progress = nullptr);
+
+// Writes <out_dir>/eval.json, distances.ply (clouds only) and, with `write_report`, report.html.
+void WriteEvalOutputs(const EvalInputs& inputs, const EvalResult& result, const std::filesystem::path& out_dir,
+                      bool write_report);
+// The output folder beside the model when none is given: <cloud or COLMAP model>_eval.
+std::filesystem::path DefaultEvalOutDir(const EvalInputs& inputs);
 
 }  // namespace metricsfm
