@@ -1,4 +1,4 @@
-// Evaluation of a metric model against a laser scan and/or reference camera poses (issue #7).
+// Evaluation of a metric model against a laser scan and/or reference camera poses.
 //
 // The model is never rescaled before it is scored: it is registered to the reference by a
 // rigid motion only (from reference poses, a given transform, or FPFH + RANSAC), refined by
@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -21,6 +22,8 @@
 #include "metricsfm/similarity.hpp"
 
 namespace metricsfm {
+
+class Progress;
 
 // ---------------------------------------------------------------------------------------------
 // Top-level entry: `metricsfm evaluate`.
@@ -34,9 +37,8 @@ enum class InitialAlignment {
 };
 
 struct EvalOptions {
-  std::filesystem::path workspace;        // scores WS/metric/ (fused.ply, the COLMAP model, transform.json)
-  std::filesystem::path model_dir;        // a COLMAP model in metres instead of WS/metric
-  std::filesystem::path cloud;            // a point cloud in metres instead of WS/metric/fused.ply
+  std::filesystem::path model_dir;        // a COLMAP model in metres, or
+  std::filesystem::path cloud;            // a point cloud in metres (a workspace's: the pipeline's RunEvaluate)
   std::filesystem::path reference;        // the reference scan (PLY, PCD, XYZ/TXT, PTS, PTX, LAS)
   std::filesystem::path reference_poses;  // COLMAP model folder, TUM trajectory, truth.json, Strecha gt folder
   std::filesystem::path out;              // default WS/eval (or beside --cloud/--model: <it>_eval)
@@ -51,6 +53,8 @@ struct EvalOptions {
   double icp_voxel_m = 0;  // 0: chosen from the scene size (about 1/300 of its diagonal, >= 1 cm)
   bool write_report = true;  // report.html beside eval.json
   int threads = 0;           // 0: all cores
+
+  void Check() const;        // kUsage naming the flag (--reference-unit, --reference-up, ...)
 };
 
 struct DistanceStats {
@@ -71,6 +75,27 @@ struct HeightComparison {
   std::string cls;
   double model_m = 0;  // height above the floor in the metric model
   double reference_m = std::numeric_limits<double>::quiet_NaN();  // same surface in the reference
+};
+
+// The distributions eval.json holds for the plots of report.html.
+struct EvalPlots {
+  // Distances (clouds only): counts per distance_bin_m up to distance_max_m, and the share within
+  // k * cumulative_step_m for k = 1..cumulative_steps (accuracy: of the model's points to the
+  // reference; completeness: of the reference's points to the model).
+  double distance_bin_m = 0.01, distance_max_m = 0.5;
+  std::vector<double> histogram_model_to_reference, histogram_reference_to_model;
+  double cumulative_step_m = 0.005;
+  std::size_t cumulative_steps = 100;
+  std::vector<double> cumulative_accuracy, cumulative_completeness;
+  // Heights: the model's upward-facing points per height_bin_m from 0 to height_max_m, and the
+  // furniture classes the scale estimate used (its evidence of weight > 0).
+  double height_bin_m = 0.02, height_max_m = 3.0;
+  std::vector<double> height_counts;
+  struct Class {
+    std::string cls;
+    double height_m = 0, prior_mean_m = 0;
+  };
+  std::vector<Class> height_classes;
 };
 
 struct EvalResult {
@@ -104,15 +129,21 @@ struct EvalResult {
   std::vector<std::string> warnings;
   double icp_rms_m = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::pair<std::string, double>> step_seconds;  // load_model, initial_alignment, ... (wall time)
-  double seconds = 0;
-  std::filesystem::path out_dir;  // where eval.json, distances.ply and report.html were written
+  double seconds = 0;  // wall time: Evaluate's with loading, EvaluateInputs' its own
+  EvalPlots plots;
+  PointCloud scored_model;  // clouds only: the model as scored, in the reference frame, with a "distance" field
+  std::filesystem::path out_dir;  // where Evaluate wrote eval.json, distances.ply and report.html
 };
 
 // Reads the model and the references named by `options`, registers, scores, and writes
 // <out>/eval.json, <out>/distances.ply (the model with a "distance" scalar field, in the
 // reference frame) and <out>/report.html. Throws kUsage for missing options, kBadInput for
 // unreadable, empty, mis-scaled (millimetres) or non-overlapping inputs, naming the file.
+// `record`: the scale stage's record of the model (its estimate and segments), reported beside the
+// scores. It is LoadEvalInputs, EvaluateInputs and WriteEvalOutputs (below) in turn.
+struct EvalRecord;
 EvalResult Evaluate(const EvalOptions& options);
+EvalResult Evaluate(const EvalOptions& options, const EvalRecord& record);
 
 // Helpers for the command line.
 // "auto", "poses", "transform", "features", "identity"; kUsage otherwise.
@@ -197,5 +228,59 @@ void EstimateNormals(PointCloud& cloud, double radius, int threads = 0);
 // Throws kBadInput when no consistent alignment is found.
 Eigen::Matrix4d AlignByFeatures(const PointCloud& model, const PointCloud& reference, double voxel,
                                 int threads = 0);
+
+// ---------------------------------------------------------------------------------------------
+// Evaluate's three parts: loading, the evaluation of loaded data (no files read or written), and
+// writing.
+
+// The scale stage's record beside the model, as JSON texts ("" = absent): eval.json reports the
+// furniture heights of its evidence against the reference, and copies the estimate and the run's
+// stages.
+struct EvalRecord {
+  std::string transform_json;  // the estimate and its evidence (transform.json)
+  std::string segments_json;   // the aligned segments, for the evidence's centroids (segments.json)
+  std::string report_json;     // the run's stages (report.json)
+  std::vector<std::string> warnings;  // files there but not readable JSON (then ignored)
+};
+
+struct EvalInputs {
+  // The model, in metres: its points (from cloud_file, else the COLMAP model's) and its cameras.
+  std::filesystem::path cloud_file;  // "" = the points of the COLMAP model
+  std::filesystem::path model_dir;   // the COLMAP model, "" = none (then no cameras)
+  PointCloud cloud;
+  std::vector<std::pair<std::string, Eigen::Vector3d>> centres;  // image name, camera centre
+  std::map<std::string, Eigen::Matrix3d> world_to_cam;            // camera rotations by image name
+  // The references. Their file names only name them in messages and eval.json.
+  bool has_reference = false;
+  std::filesystem::path reference_file;
+  PointCloud reference;  // in metres: reference_unit_scale applied
+  double reference_unit_scale = 1;
+  bool has_reference_poses = false;
+  std::filesystem::path reference_poses_file;
+  std::vector<ReferencePose> reference_poses;
+  EvalRecord record;
+  std::vector<std::string> warnings;                          // from loading (reference units)
+  std::vector<std::pair<std::string, double>> step_seconds;  // load_model, load_reference
+};
+
+// Reads options.model_dir and/or options.cloud, options.reference (turned into metres, see
+// EvalOptions::reference_unit_scale) and options.reference_poses; the record is left empty (see
+// ReadEvalRecord). Throws kUsage without a model, kBadInput for unreadable, empty or mis-scaled
+// inputs, naming the file. Advances `progress` twice.
+EvalInputs LoadEvalInputs(const EvalOptions& options, Progress* progress = nullptr);
+// The record from its three files; each may be absent.
+EvalRecord ReadEvalRecord(const std::filesystem::path& transform_json, const std::filesystem::path& segments_json,
+                          const std::filesystem::path& report_json);
+
+// Registers and scores loaded inputs with the settings of `options` (none of its paths):
+// kUsage without a reference or with an initial alignment the inputs cannot give, kBadInput
+// when too few poses match or the clouds do not overlap. Advances `progress` three times.
+EvalResult EvaluateInputs(const EvalInputs& inputs, const EvalOptions& options, Progress* progress = nullptr);
+
+// Writes <out_dir>/eval.json, distances.ply (clouds only) and, with `write_report`, report.html.
+void WriteEvalOutputs(const EvalInputs& inputs, const EvalResult& result, const std::filesystem::path& out_dir,
+                      bool write_report);
+// The output folder beside the model when none is given: <cloud or COLMAP model>_eval.
+std::filesystem::path DefaultEvalOutDir(const EvalInputs& inputs);
 
 }  // namespace metricsfm

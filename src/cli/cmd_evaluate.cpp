@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "commands.hpp"
@@ -14,18 +15,12 @@ namespace fs = std::filesystem;
 namespace metricsfm::cli {
 namespace {
 
-struct EvaluateCommandOptions {
-  std::string reference, poses, model, cloud, out, initial = "auto";
-  double unit = 0;
+// EvalOptions plus the flags that need parsing.
+struct EvaluateCommand {
+  EvalOptions eval;
+  std::string initial = "auto";
   std::vector<double> up;  // gravity up in the reference frame
 };
-
-InitialAlignment ParseInitial(const std::string& name) {
-  if (name == "poses") return InitialAlignment::kPoses;
-  if (name == "features") return InitialAlignment::kFeatures;
-  if (name == "identity") return InitialAlignment::kIdentity;
-  return InitialAlignment::kAuto;
-}
 
 void PrintResult(const EvalResult& r, const fs::path& out) {
   std::printf("evaluate: registered by %s", r.alignment.c_str());
@@ -52,43 +47,44 @@ void PrintResult(const EvalResult& r, const fs::path& out) {
 
 void AddEvaluate(CLI::App& app, GlobalOptions& g) {
   auto* cmd = app.add_subcommand("evaluate", "Score a metric model against a laser scan or reference poses");
-  auto o = std::make_shared<EvaluateCommandOptions>();
-  cmd->add_option("--reference", o->reference, "Reference scan (PLY, PCD, XYZ, PTS, PTX, LAS)");
-  cmd->add_option("--reference-poses", o->poses,
+  auto c = std::make_shared<EvaluateCommand>();
+  EvalOptions& e = c->eval;
+  cmd->add_option("--reference", e.reference, "Reference scan (PLY, PCD, XYZ, PTS, PTX, LAS)");
+  cmd->add_option("--reference-poses", e.reference_poses,
                   "Reference cameras: COLMAP model, TUM trajectory, truth.json or Strecha camera folder");
-  cmd->add_option("--model", o->model, "COLMAP model in metres to score instead of WS/metric");
-  cmd->add_option("--cloud", o->cloud, "Point cloud in metres to score instead of WS/metric/fused.ply");
-  cmd->add_option("--out", o->out, "Output folder (default WS/eval)");
-  cmd->add_option("--initial", o->initial, "Initial registration: auto, poses, features (FPFH + RANSAC) or identity")
+  cmd->add_option("--model", e.model_dir, "COLMAP model in metres to score instead of WS/metric");
+  cmd->add_option("--cloud", e.cloud, "Point cloud in metres to score instead of WS/metric/fused.ply");
+  cmd->add_option("--out", e.out, "Output folder (default WS/eval)");
+  cmd->add_option("--initial", c->initial, "Initial registration: auto, poses, features (FPFH + RANSAC) or identity")
       ->check(CLI::IsMember({"auto", "poses", "features", "identity"}))
       ->capture_default_str();
-  cmd->add_option("--reference-unit", o->unit, "Metres per reference unit (0: detect; 0.001 for millimetres)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--reference-up", o->up, "Up direction in the reference frame, three numbers (default 0 0 1)")
+  cmd->add_option("--reference-unit", e.reference_unit_scale,
+                  "Metres per reference unit (0: detect; 0.001 for millimetres; at most 1e6)")
+      ->capture_default_str();
+  cmd->add_option("--reference-up", c->up, "Up direction in the reference frame, three numbers (default 0 0 1)")
       ->expected(3);
-  cmd->callback([o, &g] {
-    if (o->reference.empty() && o->poses.empty())
+  cmd->callback([c, &g] {
+    EvalOptions e = c->eval;
+    if (e.reference.empty() && e.reference_poses.empty())
       throw Error(ErrorKind::kUsage, "give --reference SCAN and/or --reference-poses FILE");
-    if (g.workspace.empty() && o->model.empty() && o->cloud.empty())
+    if (g.workspace.empty() && e.model_dir.empty() && e.cloud.empty())
       throw Error(ErrorKind::kUsage, "give --workspace DIR, --model DIR or --cloud FILE");
-    if (!o->reference.empty() && !fs::exists(o->reference)) ThrowBadInput(o->reference, "", "no such reference file");
-    if (!o->poses.empty() && !fs::exists(o->poses)) ThrowBadInput(o->poses, "", "no such reference poses file or folder");
-    EvalOptions e;
-    e.workspace = g.workspace;
-    e.model_dir = o->model;
-    e.cloud = o->cloud;
-    e.reference = o->reference;
-    e.reference_poses = o->poses;
-    e.out = o->out;
-    e.initial = ParseInitial(o->initial);
-    e.reference_unit_scale = o->unit;
-    if (!o->up.empty()) {
-      const Eigen::Vector3d up(o->up[0], o->up[1], o->up[2]);
-      if (!(up.norm() > 0)) throw Error(ErrorKind::kUsage, "--reference-up needs a non-zero direction");
-      e.reference_up = up.normalized();
+    g.Check();
+    e.initial = ParseInitialAlignment(c->initial);
+    if (!c->up.empty()) {
+      e.reference_up = Eigen::Vector3d(c->up[0], c->up[1], c->up[2]);
+      if (!e.reference_up.allFinite() || !(e.reference_up.norm() > 0))
+        throw Error(ErrorKind::kUsage, "--reference-up needs a finite, non-zero direction");
+      e.reference_up.normalize();
     }
     e.threads = g.threads;
-    const EvalResult r = RunEvaluate(e);
+    e.Check();
+    if (!e.reference.empty() && !fs::exists(e.reference)) ThrowBadInput(e.reference.string(), "", "no such reference file");
+    if (!e.reference_poses.empty() && !fs::exists(e.reference_poses))
+      ThrowBadInput(e.reference_poses.string(), "", "no such reference poses file or folder");
+    std::optional<Workspace> ws;
+    if (!g.workspace.empty()) ws.emplace(g.workspace);
+    const EvalResult r = RunEvaluate(e, ws ? &*ws : nullptr);
     PrintResult(r, r.out_dir);
   });
 }

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "metricsfm/eval.hpp"
+#include "metricsfm/pipeline/evaluate_stage.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/io/reconstruction.hpp"
 #include "metricsfm/progress.hpp"
@@ -482,13 +483,12 @@ TEST_F(EvalBadInput, MillimetresNoOverlapEmpty) {
   EXPECT_NE(msg.find("missing.ply"), std::string::npos) << msg;
   // A workspace without WS/metric names what is missing; no reference at all is a usage error.
   EvalOptions w;
-  w.workspace = tmp / "ws";
-  fs::create_directories(w.workspace);
+  Workspace empty_ws(tmp / "ws");
   w.reference = tmp / "model.ply";
-  msg = ErrorMessage([&] { Evaluate(w); });
+  msg = ErrorMessage([&] { RunEvaluate(w, &empty_ws); });
   EXPECT_NE(msg.find("no metric model"), std::string::npos) << msg;
   w.reference.clear();
-  ErrorMessage([&] { Evaluate(w); }, ErrorKind::kUsage);
+  ErrorMessage([&] { RunEvaluate(w, &empty_ws); }, ErrorKind::kUsage);
   // The failures left the earlier result in place.
   const nlohmann::json kept = nlohmann::json::parse(ReadFileToString(tmp / "eval" / "eval.json"));
   EXPECT_DOUBLE_EQ(kept["reference"]["unit_scale"].get<double>(), 0.001);
@@ -536,7 +536,7 @@ TEST_F(EvalSynthetic, WorkspaceHeightsFloorAndStage) {
     if (std::abs(p.z() - (0.74 - 1.2)) < 1e-4) p.z() -= 0.02f;
   WritePly(ref, tmp / "ref.ply");
   EvalOptions o;
-  o.workspace = ws;
+  Workspace workspace(ws);
   o.reference = tmp / "ref.ply";
   o.initial = InitialAlignment::kTransform;
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
@@ -544,7 +544,7 @@ TEST_F(EvalSynthetic, WorkspaceHeightsFloorAndStage) {
   T.block<3, 1>(0, 3) = t + Eigen::Vector3d(0.05, 0, 0);
   o.initial_transform = T;
   o.threads = 2;
-  const EvalResult r = Evaluate(o);
+  const EvalResult r = RunEvaluate(o, &workspace);
   EXPECT_NEAR(r.scale_error_pct, 0, 0.1);
   EXPECT_LT(RotationAngleDeg(r.model_to_reference.block<3, 3>(0, 0) * R.transpose()), 0.05);
   EXPECT_NEAR(r.floor_offset_m, 0, 0.005);
