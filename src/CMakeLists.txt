@@ -22,6 +22,9 @@ metricsfm_add_stage(synth
           synth/scan.cpp synth/dataset.cpp
   DEPS metricsfm_io nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_videoio Threads::Threads)
 
+# Geometry shared by several stages (align, segment, eval); PCL stays inside it.
+add_subdirectory(geometry)
+
 # Stages added one issue at a time; each folder's CMakeLists.txt declares its library
 # metricsfm_<stage> with metricsfm_add_stage, and the metricsfm program links it.
 set(METRICSFM_LATER_STAGES dense align segment scale refine eval report)

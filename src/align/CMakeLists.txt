@@ -1,6 +1,6 @@
-# Gravity and floor alignment (issue #5), on the plane analysis of the segment stage; the
-# images' vertical edges through OpenCV's line segment detector.
+# Gravity and floor alignment, on the plane analysis of metricsfm_geometry; the images' vertical
+# edges through OpenCV's line segment detector (images spread over OpenMP threads).
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 metricsfm_add_stage(align
-  SOURCES camera_up.cpp vertical_lines.cpp align.cpp
-  DEPS metricsfm_segment metricsfm_io opencv_core opencv_imgcodecs opencv_imgproc OpenMP::OpenMP_CXX)
+  SOURCES camera_up.cpp vertical_lines.cpp plane_up.cpp floor.cpp align.cpp
+  DEPS metricsfm_geometry metricsfm_segment metricsfm_io opencv_core opencv_imgcodecs opencv_imgproc OpenMP::OpenMP_CXX)

@@ -1,7 +1,5 @@
-# Evaluation against laser scans and reference poses (issue #7).
+# Evaluation against laser scans and reference poses; registration and the k-d tree come from
+# metricsfm_geometry.
 metricsfm_add_stage(eval
   SOURCES reference_io.cpp reference_poses.cpp distances.cpp registration.cpp evaluate.cpp
-  DEPS metricsfm_io metricsfm_report nlohmann_json::nlohmann_json Threads::Threads)
-target_include_directories(metricsfm_eval SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(metricsfm_eval PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES}
-                      ${PCL_FEATURES_LIBRARIES} ${PCL_REGISTRATION_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES})
+  DEPS metricsfm_geometry metricsfm_common metricsfm_io metricsfm_report nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,9 +1,5 @@
-# Plane segmentation (issue #5): voxels from the cloud's own spacing, PCL normals (OpenMP) and
-# region growing; also the WS/aligned/ writers and readers.
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Plane segmentation: the plane analysis of metricsfm_geometry on an aligned cloud, turned into
+# segments; also the WS/aligned/ writers and readers.
 metricsfm_add_stage(segment
-  SOURCES planes.cpp segment.cpp aligned_io.cpp
-  DEPS metricsfm_io nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
-target_include_directories(metricsfm_segment SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(metricsfm_segment PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES}
-  ${PCL_FEATURES_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})
+  SOURCES segment.cpp aligned_io.cpp
+  DEPS metricsfm_geometry metricsfm_io nlohmann_json::nlohmann_json)

@@ -1,4 +1,4 @@
-// SegmentPlanes: the plane analysis of src/segment/planes.cpp on an aligned cloud, turned into
+// SegmentPlanes: the plane analysis of metricsfm_geometry on an aligned cloud, turned into
 // per-segment figures over the full-resolution points (PCA plane, class by the angle to up,
 // height above the floor, extent, hull area), with the floor and ceiling flagged.
 #include <Eigen/Eigenvalues>
@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "metricsfm/error.hpp"
+#include "metricsfm/geometry/plane_analysis.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/segment.hpp"
-#include "planes.hpp"
 
 namespace metricsfm {
 namespace {
@@ -37,43 +37,8 @@ Eigen::Vector3d InteriorPoint(const PointCloud& cloud, const std::vector<int>& f
   return c;
 }
 
-}  // namespace
-
-const char* SegmentClassName(SegmentClass c) {
-  switch (c) {
-    case SegmentClass::kHorizontal: return "horizontal";
-    case SegmentClass::kVertical: return "vertical";
-    case SegmentClass::kOther: return "other";
-  }
-  return "other";
-}
-
-Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& options) {
-  return SegmentPlanes(aligned, options, "segment");
-}
-
-Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& options, const std::string& source) {
-  planes::AnalysisOptions ao;
-  ao.k_neighbors = options.k_neighbors;
-  ao.voxel_factor = options.voxel_factor;
-  ao.smoothness_deg = options.smoothness_deg;
-  ao.curvature = options.curvature;
-  ao.min_region_voxels = options.min_segment_voxels;
-  ao.threads = options.threads;
-  const planes::Analysis a = planes::Analyse(aligned.positions, ao, source);
-
-  Segmentation seg;
-  seg.point_spacing = a.spacing;
-  seg.voxel_size = a.voxel;
-  const std::size_t n = aligned.size();
-  seg.labels.assign(n, -1);
-
-  // Per-point labels through the voxels, then each region cut into layers along its normal:
-  // region growing joins parallel surfaces a voxel apart (a table top and its underside share
-  // normals). The points' offsets from the region's plane are binned at a quarter of the point
-  // spacing; bins holding under 10 % of the fullest bin's count (the edge points that bridge two
-  // layers, a row of wall points under the ceiling, the far tails of a noisy surface) are left
-  // unlabelled, and every run of fuller bins is a layer of its own.
+// Per region of the analysis: the points whose voxel it holds.
+std::vector<std::vector<int>> RegionMembers(const geometry::PlaneAnalysis& a, std::size_t n) {
   std::vector<std::vector<int>> members(a.regions.size());
   for (std::size_t i = 0; i < n; ++i) {
     const int v = a.point_voxel[i];
@@ -81,68 +46,86 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
     const int r = a.voxel_region[static_cast<std::size_t>(v)];
     if (r >= 0) members[static_cast<std::size_t>(r)].push_back(static_cast<int>(i));
   }
-  const std::size_t min_points = static_cast<std::size_t>(std::max(3, options.min_segment_voxels));
+  return members;
+}
+
+// One region cut into layers along its normal: region growing joins parallel surfaces a voxel
+// apart (a table top and its underside share normals). The points' offsets `off` from the
+// region's plane (sorted) are binned at `bin`; bins holding under 10 % of the fullest bin's
+// count (the edge points that bridge two layers, a row of wall points under the ceiling, the far
+// tails of a noisy surface) are left unlabelled, and every run of fuller bins is a layer of its
+// own. Stray points of a noisy surface form thin layers of their own: only the layers with at
+// least a tenth of the region's biggest one are appended to `layers`.
+void AppendRegionLayers(const std::vector<std::pair<double, int>>& off, double bin, std::size_t min_points,
+                        std::vector<std::size_t>& hist, std::vector<std::vector<int>>& layers) {
+  const double lo = off.front().first;
+  const std::size_t bins = std::min<std::size_t>(1 + static_cast<std::size_t>((off.back().first - lo) / bin), 1u << 20);
+  hist.assign(bins, 0);
+  auto bin_of = [&](double o) { return std::min(bins - 1, static_cast<std::size_t>((o - lo) / bin)); };
+  for (const auto& [o, i] : off) ++hist[bin_of(o)];
+  const std::size_t full = *std::max_element(hist.begin(), hist.end());
+  const std::size_t min_bin = std::max<std::size_t>(2, full / 10);
+  std::vector<int> current;
+  std::vector<std::vector<int>> region_layers;
+  std::size_t last_bin = 0;
+  auto flush = [&] {
+    if (current.size() >= min_points) region_layers.push_back(current);
+    current.clear();
+  };
+  for (const auto& [o, i] : off) {
+    const std::size_t b = bin_of(o);
+    if (hist[b] < min_bin) continue;
+    if (!current.empty() && b > last_bin + 1) flush();
+    current.push_back(i);
+    last_bin = b;
+  }
+  flush();
+  std::size_t biggest = 0;
+  for (const auto& l : region_layers) biggest = std::max(biggest, l.size());
+  for (auto& l : region_layers)
+    if (10 * l.size() >= biggest) layers.push_back(std::move(l));
+}
+
+// Every region's layers (AppendRegionLayers), offsets binned at a quarter of the point spacing.
+std::vector<std::vector<int>> RegionLayers(const PointCloud& aligned, const geometry::PlaneAnalysis& a,
+                                           const std::vector<std::vector<int>>& members, std::size_t min_points) {
   std::vector<std::vector<int>> layers;
-  {
-    std::vector<std::pair<double, int>> off;
-    std::vector<std::size_t> hist;
-    const double bin = 0.25 * a.spacing;
-    for (std::size_t r = 0; r < members.size(); ++r) {
-      const Eigen::Vector3d nr = a.regions[r].normal, c = a.regions[r].centroid;
-      off.clear();
-      for (int i : members[r])
-        off.emplace_back(nr.dot(aligned.positions[static_cast<std::size_t>(i)].cast<double>() - c), i);
-      if (off.empty()) continue;
-      std::sort(off.begin(), off.end());
-      const double lo = off.front().first;
-      const std::size_t bins =
-          std::min<std::size_t>(1 + static_cast<std::size_t>((off.back().first - lo) / bin), 1u << 20);
-      hist.assign(bins, 0);
-      auto bin_of = [&](double o) { return std::min(bins - 1, static_cast<std::size_t>((o - lo) / bin)); };
-      for (const auto& [o, i] : off) ++hist[bin_of(o)];
-      const std::size_t full = *std::max_element(hist.begin(), hist.end());
-      const std::size_t min_bin = std::max<std::size_t>(2, full / 10);
-      std::vector<int> current;
-      std::vector<std::vector<int>> region_layers;
-      std::size_t last_bin = 0;
-      auto flush = [&] {
-        if (current.size() >= min_points) region_layers.push_back(current);
-        current.clear();
-      };
-      for (const auto& [o, i] : off) {
-        const std::size_t b = bin_of(o);
-        if (hist[b] < min_bin) continue;
-        if (!current.empty() && b > last_bin + 1) flush();
-        current.push_back(i);
-        last_bin = b;
-      }
-      flush();
-      // Stray points of a noisy surface form thin layers of their own: keep the layers with at
-      // least a tenth of the region's biggest one.
-      std::size_t biggest = 0;
-      for (const auto& l : region_layers) biggest = std::max(biggest, l.size());
-      for (auto& l : region_layers)
-        if (10 * l.size() >= biggest) layers.push_back(std::move(l));
-    }
+  std::vector<std::pair<double, int>> off;
+  std::vector<std::size_t> hist;
+  const double bin = 0.25 * a.spacing;
+  for (std::size_t r = 0; r < members.size(); ++r) {
+    const Eigen::Vector3d nr = a.regions[r].normal, c = a.regions[r].centroid;
+    off.clear();
+    for (int i : members[r])
+      off.emplace_back(nr.dot(aligned.positions[static_cast<std::size_t>(i)].cast<double>() - c), i);
+    if (off.empty()) continue;
+    std::sort(off.begin(), off.end());
+    AppendRegionLayers(off, bin, min_points, hist, layers);
   }
-  // A layer must be a surface: thinner than one point spacing across is a line of points (the
-  // row of wall points at a ceiling's edge), not a plane.
-  {
-    std::vector<std::vector<int>> kept;
-    for (auto& l : layers) {
-      Moments m;
-      for (int i : l) {
-        const Eigen::Vector3d p = aligned.positions[static_cast<std::size_t>(i)].cast<double>();
-        m.sum += p;
-        m.outer += p * p.transpose();
-      }
-      const Eigen::Vector3d mean = m.sum / static_cast<double>(l.size());
-      const Eigen::Matrix3d cov = m.outer / static_cast<double>(l.size()) - mean * mean.transpose();
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov, Eigen::EigenvaluesOnly);
-      if (std::sqrt(std::max(0.0, es.eigenvalues()(1))) >= a.spacing) kept.push_back(std::move(l));
+  return layers;
+}
+
+// A layer must be a surface: thinner than one point spacing across is a line of points (the
+// row of wall points at a ceiling's edge), not a plane.
+void DropLines(const PointCloud& aligned, double spacing, std::vector<std::vector<int>>& layers) {
+  std::vector<std::vector<int>> kept;
+  for (auto& l : layers) {
+    Moments m;
+    for (int i : l) {
+      const Eigen::Vector3d p = aligned.positions[static_cast<std::size_t>(i)].cast<double>();
+      m.sum += p;
+      m.outer += p * p.transpose();
     }
-    layers.swap(kept);
+    const Eigen::Vector3d mean = m.sum / static_cast<double>(l.size());
+    const Eigen::Matrix3d cov = m.outer / static_cast<double>(l.size()) - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov, Eigen::EigenvaluesOnly);
+    if (std::sqrt(std::max(0.0, es.eigenvalues()(1))) >= spacing) kept.push_back(std::move(l));
   }
+  layers.swap(kept);
+}
+
+// Labels seg.labels with the layers (largest first) and returns each one's moments.
+std::vector<Moments> LabelLayers(const PointCloud& aligned, std::vector<std::vector<int>>& layers, Segmentation& seg) {
   std::stable_sort(layers.begin(), layers.end(),
                    [](const std::vector<int>& l, const std::vector<int>& r) { return l.size() > r.size(); });
   const std::size_t R = layers.size();
@@ -155,12 +138,14 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
       mom[r].outer += p * p.transpose();
       ++mom[r].n;
     }
+  return mom;
+}
 
-  const std::vector<int> finite = planes::FiniteIndices(aligned.positions);
-  const Eigen::Vector3d interior = InteriorPoint(aligned, finite);
-  const double cos_h = std::cos(options.horizontal_deg * M_PI / 180.0);
-  const double sin_v = std::sin(options.horizontal_deg * M_PI / 180.0);
-
+// The segments' PCA planes, classes and heights from their moments; horizontal normals point
+// up, the others into the room (towards `interior`). Returns each one's PCA axes (ascending).
+std::vector<Eigen::Matrix3d> DescribeSegments(const std::vector<Moments>& mom, const Eigen::Vector3d& interior,
+                                              double cos_h, double sin_v, Segmentation& seg) {
+  const std::size_t R = mom.size();
   seg.segments.resize(R);
   std::vector<Eigen::Matrix3d> axes(R);
   for (std::size_t r = 0; r < R; ++r) {
@@ -186,8 +171,13 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
     }
     s.normal = nrm;
   }
+  return axes;
+}
 
-  // Second pass: height spread, extent along the PCA axes and hull area in the plane.
+// Second pass over the points: height spread, extent along the PCA axes and hull area in the plane.
+void MeasureSegments(const PointCloud& aligned, const std::vector<Eigen::Matrix3d>& axes,
+                     const std::vector<Moments>& mom, Segmentation& seg) {
+  const std::size_t R = axes.size(), n = aligned.size();
   std::vector<std::vector<Eigen::Vector2d>> proj(R);
   std::vector<Eigen::Vector3d> lo(R, Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()));
   std::vector<Eigen::Vector3d> hi(R, -Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()));
@@ -209,12 +199,13 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
     const Eigen::Vector3d len = hi[r] - lo[r];
     s.extent = Eigen::Vector3d(len(2), len(1), len(0));
     s.height_spread = std::sqrt(var_z[r] / static_cast<double>(std::max<std::size_t>(1, s.num_points)));
-    s.area = planes::ConvexHullArea(std::move(proj[r]));
+    s.area = geometry::ConvexHullArea(std::move(proj[r]));
   }
+}
 
-  // Floor: horizontal segments at height ~0. Ceiling: the highest large horizontal segment above
-  // min_ceiling_height, and those level with it.
-  const double tol_base = 3.0 * a.voxel;
+// Floor: horizontal segments at height ~0. Ceiling: the highest large horizontal segment above
+// min_ceiling_height, and those level with it; seg.ceiling_height their point-weighted height.
+void FlagFloorAndCeiling(const SegmentOptions& options, double tol_base, Segmentation& seg) {
   double max_area = 0, max_points = 0;
   for (const auto& s : seg.segments)
     if (s.kind == SegmentClass::kHorizontal) {
@@ -242,8 +233,12 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
     }
   }
   if (ceil_w > 0) seg.ceiling_height = ceil_h / ceil_w;
+}
 
-  // Per-point normals from the voxels: horizontal ones up (down on the ceiling), others inward.
+// Per-point normals from the voxels: horizontal ones up (down on the ceiling), others inward.
+void OrientPointNormals(const PointCloud& aligned, const geometry::PlaneAnalysis& a, const Eigen::Vector3d& interior,
+                        double cos_h, double tol_base, Segmentation& seg) {
+  const std::size_t n = aligned.size();
   seg.point_normals.assign(n, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   const double ceiling_zone = seg.ceiling_height ? *seg.ceiling_height - tol_base : std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
@@ -260,6 +255,45 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
     }
     seg.point_normals[i] = nv;
   }
+}
+
+}  // namespace
+
+const char* SegmentClassName(SegmentClass c) {
+  switch (c) {
+    case SegmentClass::kHorizontal: return "horizontal";
+    case SegmentClass::kVertical: return "vertical";
+    case SegmentClass::kOther: return "other";
+  }
+  return "other";
+}
+
+Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& options) {
+  return SegmentPlanes(aligned, options, "segment");
+}
+
+Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& options, const std::string& source) {
+  const geometry::PlaneAnalysis a = geometry::AnalysePlanes(
+      aligned.positions, geometry::PlaneAnalysisOptionsOf(options, options.voxel_factor, options.min_segment_voxels),
+      source);
+  Segmentation seg;
+  seg.point_spacing = a.spacing;
+  seg.voxel_size = a.voxel;
+  seg.labels.assign(aligned.size(), -1);
+  const std::size_t min_points = static_cast<std::size_t>(std::max(3, options.min_segment_voxels));
+  std::vector<std::vector<int>> layers = RegionLayers(aligned, a, RegionMembers(a, aligned.size()), min_points);
+  DropLines(aligned, a.spacing, layers);
+  const std::vector<Moments> mom = LabelLayers(aligned, layers, seg);
+
+  const std::vector<int> finite = geometry::FiniteIndices(aligned.positions);
+  const Eigen::Vector3d interior = InteriorPoint(aligned, finite);
+  const double cos_h = std::cos(options.horizontal_deg * M_PI / 180.0);
+  const double sin_v = std::sin(options.horizontal_deg * M_PI / 180.0);
+  const std::vector<Eigen::Matrix3d> axes = DescribeSegments(mom, interior, cos_h, sin_v, seg);
+  MeasureSegments(aligned, axes, mom, seg);
+  const double tol_base = 3.0 * a.voxel;
+  FlagFloorAndCeiling(options, tol_base, seg);
+  OrientPointNormals(aligned, a, interior, cos_h, tol_base, seg);
   return seg;
 }
 

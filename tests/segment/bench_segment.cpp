@@ -16,8 +16,8 @@
 #include <cstring>
 #include <string>
 
-#include "../../src/segment/planes.hpp"
 #include "metricsfm/align.hpp"
+#include "metricsfm/geometry/plane_analysis.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/progress.hpp"
 #include "metricsfm/segment.hpp"
@@ -110,21 +110,17 @@ int main(int argc, char** argv) {
     cloud.normals.clear();
     cloud.fields.clear();
   }
-  planes::AnalysisOptions ao;  // as SegmentPlanes runs it
   const SegmentOptions defaults;
+  geometry::PlaneAnalysisOptions ao =  // as SegmentPlanes runs it
+      geometry::PlaneAnalysisOptionsOf(defaults, defaults.voxel_factor, defaults.min_segment_voxels);
   ao.threads = threads;
-  ao.k_neighbors = defaults.k_neighbors;
-  ao.voxel_factor = defaults.voxel_factor;
-  ao.smoothness_deg = defaults.smoothness_deg;
-  ao.curvature = defaults.curvature;
-  ao.min_region_voxels = defaults.min_segment_voxels;
   std::vector<double> front, seg, full, ref, front_cpu, t_sp, t_vx, t_nm, t_rg;
   std::size_t regions = 0, ref_regions = 0, voxels = 0;
   double voxel = 0;
   for (int r = 0; r < repeat; ++r) {
     auto t0 = Clock::now();
     const double c0 = CpuSeconds();
-    const planes::Analysis a = planes::Analyse(cloud.positions, ao, "bench");
+    const geometry::PlaneAnalysis a = geometry::AnalysePlanes(cloud.positions, ao, "bench");
     front.push_back(Seconds(t0));
     front_cpu.push_back(CpuSeconds() - c0);
     t_sp.push_back(a.t_spacing);

@@ -1,7 +1,7 @@
-// Internal to the segment and align stages: the scale-free plane analysis both run. A cloud is
-// reduced to voxels whose size is a multiple of its own point spacing, given PCL normals from k
-// nearest neighbours, and cut into smooth regions by PCL region growing; each region gets a PCA
-// plane. Nothing here uses an absolute length.
+// The scale-free plane analysis that the align and segment stages both run. A cloud is reduced
+// to voxels whose size is a multiple of its own point spacing, given normals from its k nearest
+// voxels, and cut into smooth regions by region growing; each region gets a PCA plane. Nothing
+// here uses an absolute length.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,27 +9,42 @@
 #include <string>
 #include <vector>
 
-namespace metricsfm::planes {
+namespace metricsfm::geometry {
 
-struct AnalysisOptions {
+struct PlaneAnalysisOptions {
   int k_neighbors = 20;
   double voxel_factor = 2.0;      // voxel edge = voxel_factor * point spacing
-  double smoothness_deg = 4.0;
-  double curvature = 0.05;
-  int min_region_voxels = 30;
+  double smoothness_deg = 4.0;    // region growing: max angle between neighbouring normals
+  double curvature = 0.05;        // region growing: max curvature of a seed
+  int min_region_voxels = 30;     // smaller regions are dropped
   int threads = 0;                // 0: all cores
 };
 
+// The analysis options of a stage's options (AlignOptions, SegmentOptions), which name the shared
+// fields alike. The voxel factor and the smallest region come from the caller: the stages name
+// the latter differently, and the alignment runs the analysis at more than one voxel factor.
+template <class StageOptions>
+PlaneAnalysisOptions PlaneAnalysisOptionsOf(const StageOptions& stage, double voxel_factor, int min_region_voxels) {
+  PlaneAnalysisOptions o;
+  o.k_neighbors = stage.k_neighbors;
+  o.voxel_factor = voxel_factor;
+  o.smoothness_deg = stage.smoothness_deg;
+  o.curvature = stage.curvature;
+  o.min_region_voxels = min_region_voxels;
+  o.threads = stage.threads;
+  return o;
+}
+
 // A region's plane from PCA of its voxel centres.
-struct Region {
-  std::vector<int> voxels;        // indices into Analysis::voxels
+struct PlaneRegion {
+  std::vector<int> voxels;        // indices into PlaneAnalysis::voxels
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   // unit, eigenvector of the smallest eigenvalue
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  // ascending
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();     // columns: eigenvectors, ascending
 };
 
-struct Analysis {
+struct PlaneAnalysis {
   std::size_t finite_points = 0;
   double spacing = 0;             // median nearest-neighbour distance of the input points
   double voxel = 0;               // voxel edge length
@@ -37,7 +52,7 @@ struct Analysis {
   std::vector<Eigen::Vector3f> voxel_normals;   // unit, or NaN where undefined
   std::vector<int> point_voxel;                 // per input point: voxel index, -1 when not finite
   std::vector<int> voxel_region;                // per voxel: region index, -1 when none
-  std::vector<Region> regions;                  // largest first
+  std::vector<PlaneRegion> regions;             // largest first
   // Wall-clock seconds of each step (for the benchmark).
   double t_spacing = 0, t_voxels = 0, t_normals = 0, t_regions = 0;
 };
@@ -50,14 +65,13 @@ double PointSpacing(const std::vector<Eigen::Vector3f>& points, const std::vecto
 
 // The whole analysis. `where` names the input in errors. Throws kBadInput when fewer than
 // k_neighbors + 1 finite points or when every point coincides.
-Analysis Analyse(const std::vector<Eigen::Vector3f>& points, const AnalysisOptions& options, const std::string& where);
+PlaneAnalysis AnalysePlanes(const std::vector<Eigen::Vector3f>& points, const PlaneAnalysisOptions& options,
+                            const std::string& where);
 
 // PCA plane of a point set (fills normal, centroid, eigenvalues, axes of `region`).
-void FitPlane(const std::vector<Eigen::Vector3d>& pts, Region& region);
+void FitPlane(const std::vector<Eigen::Vector3d>& pts, PlaneRegion& region);
 
 // Area of the convex hull of 2D points (Andrew's monotone chain).
 double ConvexHullArea(std::vector<Eigen::Vector2d> pts);
 
-int ThreadCount(int requested);
-
-}  // namespace metricsfm::planes
+}  // namespace metricsfm::geometry

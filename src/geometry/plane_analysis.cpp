@@ -1,4 +1,5 @@
-#include "planes.hpp"
+// The plane analysis: PCL normals and region growing stay inside this file.
+#include "metricsfm/geometry/plane_analysis.hpp"
 
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/kdtree/kdtree_flann.h>
@@ -9,15 +10,17 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numeric>
-#include <thread>
 #include <unordered_map>
 
 #include "metricsfm/error.hpp"
+#include "metricsfm/stopwatch.hpp"
+#include "metricsfm/threads.hpp"
 
-namespace metricsfm::planes {
+namespace metricsfm::geometry {
 namespace {
 
 // PCL's region growing searches the k nearest neighbours of every point one after another;
@@ -55,13 +58,119 @@ struct VoxelKey {
   int point;
 };
 
+// Throws kBadInput unless there are more than k finite points.
+void RequireEnoughPoints(std::size_t total, std::size_t finite, int k, const std::string& where) {
+  if (total == 0) throw Error(ErrorKind::kBadInput, where + ": the point cloud is empty");
+  if (finite == 0)
+    throw Error(ErrorKind::kBadInput, where + ": none of the " + std::to_string(total) +
+                                          " points has finite coordinates (all NaN or infinite)");
+  if (static_cast<int>(finite) <= k)
+    throw Error(ErrorKind::kBadInput, where + ": only " + std::to_string(finite) +
+                                          " finite points, too few to find planes (need more than " +
+                                          std::to_string(k) + ")");
+}
+
+// Voxel grid anchored at the lower corner of the finite points, so that scaling the cloud
+// scales the grid with it. Each voxel holds the mean of its points. Fills a.voxels and
+// a.point_voxel (voxels in the order of their integer coordinates).
+void Voxelise(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& finite, PlaneAnalysis& a) {
+  Eigen::Vector3f lo = points[static_cast<std::size_t>(finite[0])];
+  for (int i : finite) lo = lo.cwiseMin(points[static_cast<std::size_t>(i)]);
+  std::vector<VoxelKey> keys(finite.size());
+  const double inv = 1.0 / a.voxel;
+  for (std::size_t j = 0; j < finite.size(); ++j) {
+    const Eigen::Vector3f d = points[static_cast<std::size_t>(finite[j])] - lo;
+    keys[j] = {static_cast<std::int64_t>(std::floor(d.x() * inv)), static_cast<std::int64_t>(std::floor(d.y() * inv)),
+               static_cast<std::int64_t>(std::floor(d.z() * inv)), finite[j]};
+  }
+  std::sort(keys.begin(), keys.end(), [](const VoxelKey& l, const VoxelKey& r) {
+    return l.x != r.x ? l.x < r.x : l.y != r.y ? l.y < r.y : l.z < r.z;
+  });
+  a.point_voxel.assign(points.size(), -1);
+  for (std::size_t j = 0; j < keys.size();) {
+    std::size_t e = j;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    const int v = static_cast<int>(a.voxels.size());
+    while (e < keys.size() && keys[e].x == keys[j].x && keys[e].y == keys[j].y && keys[e].z == keys[j].z) {
+      sum += points[static_cast<std::size_t>(keys[e].point)].cast<double>();
+      a.point_voxel[static_cast<std::size_t>(keys[e].point)] = v;
+      ++e;
+    }
+    a.voxels.push_back((sum / static_cast<double>(e - j)).cast<float>());
+    j = e;
+  }
+}
+
+// Normals and curvature (PCL, OpenMP) from the k nearest voxels; fills a.voxel_normals. Where
+// the neighbourhood is undefined the PCL normal is zeroed (a zero normal never passes region
+// growing's smoothness test) and a.voxel_normals holds NaN.
+pcl::PointCloud<pcl::Normal>::Ptr VoxelNormals(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud,
+                                                const pcl::search::KdTree<pcl::PointXYZ>::Ptr& tree, int k,
+                                                int threads, PlaneAnalysis& a) {
+  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setNumberOfThreads(static_cast<unsigned>(threads));
+  ne.setInputCloud(cloud);
+  ne.setSearchMethod(tree);
+  ne.setKSearch(k);
+  ne.compute(*normals);
+  a.voxel_normals.resize(a.voxels.size());
+  for (std::size_t i = 0; i < normals->size(); ++i) {
+    auto& n = (*normals)[i];
+    if (!std::isfinite(n.normal_x) || !std::isfinite(n.curvature)) {
+      n.normal_x = n.normal_y = n.normal_z = 0;
+      n.curvature = 1;
+      a.voxel_normals[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+    } else {
+      a.voxel_normals[i] = Eigen::Vector3f(n.normal_x, n.normal_y, n.normal_z);
+    }
+  }
+  return normals;
+}
+
+// Region growing over the voxels; the regions largest first (ties: by first voxel).
+std::vector<pcl::PointIndices> GrowRegions(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud,
+                                           const pcl::search::KdTree<pcl::PointXYZ>::Ptr& tree,
+                                           const pcl::PointCloud<pcl::Normal>::Ptr& normals,
+                                           const PlaneAnalysisOptions& opt, int threads) {
+  ParallelRegionGrowing rg;
+  rg.threads = threads;
+  rg.setMinClusterSize(static_cast<pcl::uindex_t>(std::max(3, opt.min_region_voxels)));
+  rg.setMaxClusterSize(std::numeric_limits<pcl::uindex_t>::max());
+  rg.setSearchMethod(tree);
+  rg.setNumberOfNeighbours(static_cast<unsigned>(opt.k_neighbors));
+  rg.setInputCloud(cloud);
+  rg.setInputNormals(normals);
+  rg.setSmoothnessThreshold(static_cast<float>(opt.smoothness_deg * M_PI / 180.0));
+  rg.setCurvatureThreshold(static_cast<float>(opt.curvature));
+  std::vector<pcl::PointIndices> clusters;
+  rg.extract(clusters);
+  std::sort(clusters.begin(), clusters.end(), [](const pcl::PointIndices& l, const pcl::PointIndices& r) {
+    if (l.indices.size() != r.indices.size()) return l.indices.size() > r.indices.size();
+    return l.indices.front() < r.indices.front();
+  });
+  return clusters;
+}
+
+// a.regions and a.voxel_region from the clusters, each with its PCA plane.
+void FitRegions(const std::vector<pcl::PointIndices>& clusters, PlaneAnalysis& a) {
+  a.voxel_region.assign(a.voxels.size(), -1);
+  a.regions.resize(clusters.size());
+  std::vector<Eigen::Vector3d> pts;
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    PlaneRegion& r = a.regions[c];
+    pts.clear();
+    for (int v : clusters[c].indices) {
+      r.voxels.push_back(v);
+      a.voxel_region[static_cast<std::size_t>(v)] = static_cast<int>(c);
+      pts.push_back(a.voxels[static_cast<std::size_t>(v)].cast<double>());
+    }
+    FitPlane(pts, r);
+  }
+}
+
 }  // namespace
 
-int ThreadCount(int requested) {
-  if (requested > 0) return requested;
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw == 0 ? 1 : static_cast<int>(hw);
-}
 
 std::vector<int> FiniteIndices(const std::vector<Eigen::Vector3f>& points) {
   std::vector<int> idx;
@@ -139,7 +248,7 @@ double PointSpacing(const std::vector<Eigen::Vector3f>& points, const std::vecto
   return 0;
 }
 
-void FitPlane(const std::vector<Eigen::Vector3d>& pts, Region& region) {
+void FitPlane(const std::vector<Eigen::Vector3d>& pts, PlaneRegion& region) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : pts) mean += p;
   mean /= std::max<std::size_t>(1, pts.size());
@@ -176,119 +285,35 @@ double ConvexHullArea(std::vector<Eigen::Vector2d> p) {
   return std::abs(area) / 2;
 }
 
-Analysis Analyse(const std::vector<Eigen::Vector3f>& points, const AnalysisOptions& opt, const std::string& where) {
-  const int threads = ThreadCount(opt.threads);
-  Analysis a;
+PlaneAnalysis AnalysePlanes(const std::vector<Eigen::Vector3f>& points, const PlaneAnalysisOptions& opt,
+                            const std::string& where) {
+  const int threads = EffectiveThreads(opt.threads);
+  PlaneAnalysis a;
   const std::vector<int> finite = FiniteIndices(points);
   a.finite_points = finite.size();
-  if (points.empty()) throw Error(ErrorKind::kBadInput, where + ": the point cloud is empty");
-  if (finite.empty())
-    throw Error(ErrorKind::kBadInput, where + ": none of the " + std::to_string(points.size()) +
-                                          " points has finite coordinates (all NaN or infinite)");
-  if (static_cast<int>(finite.size()) <= opt.k_neighbors)
-    throw Error(ErrorKind::kBadInput, where + ": only " + std::to_string(finite.size()) +
-                                          " finite points, too few to find planes (need more than " +
-                                          std::to_string(opt.k_neighbors) + ")");
-  using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  auto t0 = Clock::now();
+  RequireEnoughPoints(points.size(), finite.size(), opt.k_neighbors, where);
+  Stopwatch step;
   a.spacing = PointSpacing(points, finite, threads);
-  a.t_spacing = since(t0);
-  t0 = Clock::now();
+  a.t_spacing = step.Seconds();
+  step.Restart();
   if (!(a.spacing > 0)) throw Error(ErrorKind::kBadInput, where + ": all points coincide");
   a.voxel = opt.voxel_factor * a.spacing;
-
-  // Voxel grid anchored at the lower corner of the finite points, so that scaling the cloud
-  // scales the grid with it. Each voxel holds the mean of its points.
-  Eigen::Vector3f lo = points[static_cast<std::size_t>(finite[0])];
-  for (int i : finite) lo = lo.cwiseMin(points[static_cast<std::size_t>(i)]);
-  std::vector<VoxelKey> keys(finite.size());
-  const double inv = 1.0 / a.voxel;
-  for (std::size_t j = 0; j < finite.size(); ++j) {
-    const Eigen::Vector3f d = points[static_cast<std::size_t>(finite[j])] - lo;
-    keys[j] = {static_cast<std::int64_t>(std::floor(d.x() * inv)), static_cast<std::int64_t>(std::floor(d.y() * inv)),
-               static_cast<std::int64_t>(std::floor(d.z() * inv)), finite[j]};
-  }
-  std::sort(keys.begin(), keys.end(), [](const VoxelKey& l, const VoxelKey& r) {
-    return l.x != r.x ? l.x < r.x : l.y != r.y ? l.y < r.y : l.z < r.z;
-  });
-  a.point_voxel.assign(points.size(), -1);
-  for (std::size_t j = 0; j < keys.size();) {
-    std::size_t e = j;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    const int v = static_cast<int>(a.voxels.size());
-    while (e < keys.size() && keys[e].x == keys[j].x && keys[e].y == keys[j].y && keys[e].z == keys[j].z) {
-      sum += points[static_cast<std::size_t>(keys[e].point)].cast<double>();
-      a.point_voxel[static_cast<std::size_t>(keys[e].point)] = v;
-      ++e;
-    }
-    a.voxels.push_back((sum / static_cast<double>(e - j)).cast<float>());
-    j = e;
-  }
+  Voxelise(points, finite, a);
   if (static_cast<int>(a.voxels.size()) <= opt.k_neighbors)
     throw Error(ErrorKind::kBadInput, where + ": only " + std::to_string(a.voxels.size()) +
                                           " distinct positions after voxelising, too few to find planes");
-
-  a.t_voxels = since(t0);
-  t0 = Clock::now();
-  // Normals and curvature (PCL, OpenMP) from the k nearest voxels.
+  a.t_voxels = step.Seconds();
+  step.Restart();
   auto cloud = ToPcl(a.voxels);
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
   tree->setInputCloud(cloud);
-  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
-  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
-  ne.setNumberOfThreads(static_cast<unsigned>(threads));
-  ne.setInputCloud(cloud);
-  ne.setSearchMethod(tree);
-  ne.setKSearch(opt.k_neighbors);
-  ne.compute(*normals);
-  a.voxel_normals.resize(a.voxels.size());
-  for (std::size_t i = 0; i < normals->size(); ++i) {
-    auto& n = (*normals)[i];
-    if (!std::isfinite(n.normal_x) || !std::isfinite(n.curvature)) {
-      // Undefined neighbourhood: a zero normal never passes the smoothness test.
-      n.normal_x = n.normal_y = n.normal_z = 0;
-      n.curvature = 1;
-      a.voxel_normals[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-    } else {
-      a.voxel_normals[i] = Eigen::Vector3f(n.normal_x, n.normal_y, n.normal_z);
-    }
-  }
-
-  a.t_normals = since(t0);
-  t0 = Clock::now();
-  ParallelRegionGrowing rg;
-  rg.threads = threads;
-  rg.setMinClusterSize(static_cast<pcl::uindex_t>(std::max(3, opt.min_region_voxels)));
-  rg.setMaxClusterSize(std::numeric_limits<pcl::uindex_t>::max());
-  rg.setSearchMethod(tree);
-  rg.setNumberOfNeighbours(static_cast<unsigned>(opt.k_neighbors));
-  rg.setInputCloud(cloud);
-  rg.setInputNormals(normals);
-  rg.setSmoothnessThreshold(static_cast<float>(opt.smoothness_deg * M_PI / 180.0));
-  rg.setCurvatureThreshold(static_cast<float>(opt.curvature));
-  std::vector<pcl::PointIndices> clusters;
-  rg.extract(clusters);
-  std::sort(clusters.begin(), clusters.end(), [](const pcl::PointIndices& l, const pcl::PointIndices& r) {
-    if (l.indices.size() != r.indices.size()) return l.indices.size() > r.indices.size();
-    return l.indices.front() < r.indices.front();
-  });
-
-  a.t_regions = since(t0);
-  a.voxel_region.assign(a.voxels.size(), -1);
-  a.regions.resize(clusters.size());
-  std::vector<Eigen::Vector3d> pts;
-  for (std::size_t c = 0; c < clusters.size(); ++c) {
-    Region& r = a.regions[c];
-    pts.clear();
-    for (int v : clusters[c].indices) {
-      r.voxels.push_back(v);
-      a.voxel_region[static_cast<std::size_t>(v)] = static_cast<int>(c);
-      pts.push_back(a.voxels[static_cast<std::size_t>(v)].cast<double>());
-    }
-    FitPlane(pts, r);
-  }
+  const auto normals = VoxelNormals(cloud, tree, opt.k_neighbors, threads, a);
+  a.t_normals = step.Seconds();
+  step.Restart();
+  const std::vector<pcl::PointIndices> clusters = GrowRegions(cloud, tree, normals, opt, threads);
+  a.t_regions = step.Seconds();
+  FitRegions(clusters, a);
   return a;
 }
 
-}  // namespace metricsfm::planes
+}  // namespace metricsfm::geometry
