@@ -1,9 +1,10 @@
 // ComputeDepthMaps: PatchMatch on every view, then geometric filtering, images spread over
 // threads (one image per thread: no sharing inside a view's PatchMatch, and the load balances
 // over dozens of images), written in COLMAP's format and names.
+#include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <exception>
+#include <functional>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -11,6 +12,8 @@
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/progress.hpp"
+#include "metricsfm/stopwatch.hpp"
+#include "metricsfm/threads.hpp"
 #include "mvs.hpp"
 
 namespace fs = std::filesystem;
@@ -18,12 +21,10 @@ namespace fs = std::filesystem;
 namespace metricsfm {
 namespace {
 
-double Since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Runs job(i) for i in [0, n) on `threads` threads; rethrows the first exception.
-void ParallelFor(int n, int threads, const std::function<void(int)>& job) {
+// Runs job(i) for i in [0, n) on `threads` threads, each taking the next image when it is done
+// (unlike metricsfm::ParallelFor's fixed ranges: images differ in cost); rethrows the first
+// exception.
+void ForEachImage(int n, int threads, const std::function<void(int)>& job) {
   std::atomic<int> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
@@ -60,38 +61,37 @@ MvsSummary ComputeDepthMaps(const fs::path& dense_dir, const MvsOptions& opt) {
   const DenseLayout layout{dense_dir};
   const std::vector<dense::View> views = dense::LoadViews(dense_dir, opt);
   const int n = int(views.size());
-  const int threads =
-      std::max(1, std::min(n, opt.threads > 0 ? opt.threads : int(std::max(1u, std::thread::hardware_concurrency()))));
+  const int threads = std::max(1, std::min(n, EffectiveThreads(opt.threads)));
   MvsSummary summary;
   summary.images = views.size();
   summary.width = views.front().width;
   summary.height = views.front().height;
 
-  auto t0 = std::chrono::steady_clock::now();
+  Stopwatch step;
   std::vector<dense::DepthNormal> photometric(static_cast<std::size_t>(n));
   {
     Progress progress("dense: stereo", std::size_t(n));
-    ParallelFor(n, threads, [&](int i) {
+    ForEachImage(n, threads, [&](int i) {
       photometric[std::size_t(i)] = dense::PatchMatchView(views, i, opt);
       WriteMaps(layout, views[std::size_t(i)].name, "photometric", photometric[std::size_t(i)]);
       progress.Advance();
     });
     progress.Finish();
   }
-  summary.stereo_seconds = Since(t0);
+  summary.stereo_seconds = step.Seconds();
 
-  t0 = std::chrono::steady_clock::now();
+  step.Restart();
   std::vector<dense::DepthNormal> geometric(static_cast<std::size_t>(n));
   {
     Progress progress("dense: filter", std::size_t(n));
-    ParallelFor(n, threads, [&](int i) {
+    ForEachImage(n, threads, [&](int i) {
       geometric[std::size_t(i)] = dense::GeometricFilter(views, photometric, i, opt);
       if (!opt.plane_fill) WriteMaps(layout, views[std::size_t(i)].name, "geometric", geometric[std::size_t(i)]);
       progress.Advance();
     });
     progress.Finish();
   }
-  summary.filter_seconds = Since(t0);
+  summary.filter_seconds = step.Seconds();
   for (int i = 0; i < n; ++i) {
     summary.valid_photometric += photometric[std::size_t(i)].valid;
     summary.valid_geometric += geometric[std::size_t(i)].valid;
@@ -100,12 +100,12 @@ MvsSummary ComputeDepthMaps(const fs::path& dense_dir, const MvsOptions& opt) {
   photometric.shrink_to_fit();
 
   if (opt.plane_fill) {
-    t0 = std::chrono::steady_clock::now();
+    step.Restart();
     const std::vector<dense::ScenePlane> planes = dense::DetectScenePlanes(views, geometric, opt);
     summary.scene_planes = planes.size();
     std::vector<std::size_t> filled(std::size_t(n), 0);
     Progress progress("dense: planes", std::size_t(n));
-    ParallelFor(n, threads, [&](int i) {
+    ForEachImage(n, threads, [&](int i) {
       dense::DepthNormal out;
       filled[std::size_t(i)] = dense::FillFromScenePlanes(views, geometric, planes, i, opt, out);
       WriteMaps(layout, views[std::size_t(i)].name, "geometric", out);
@@ -113,7 +113,7 @@ MvsSummary ComputeDepthMaps(const fs::path& dense_dir, const MvsOptions& opt) {
     });
     progress.Finish();
     for (std::size_t f : filled) summary.plane_filled += f;
-    summary.plane_seconds = Since(t0);
+    summary.plane_seconds = step.Seconds();
   }
   // stereo_fusion fuses the images fusion.cfg lists.
   WriteFileAtomically(layout.fusion_cfg(), [&](std::ofstream& out) {

@@ -33,6 +33,120 @@ float NearestDepth(const DenseMap& d, float x, float y) {
   return d.at(r, c);
 }
 
+
+// The fill's settings, from MvsOptions once.
+struct FillParams {
+  int half = 0, step = 1, nsamp = 1;  // window: (2 half + 1)^2 samples `step` pixels apart
+  float free_rel = 0, cos_grazing = 0, tex = 0, max_brightness_difference = 0, min_ncc = 0;
+};
+
+FillParams FillParamsOf(const MvsOptions& opt) {
+  FillParams p;
+  p.half = opt.window_radius / std::max(1, opt.window_step);
+  p.step = std::max(1, opt.window_step);
+  p.nsamp = (2 * p.half + 1) * (2 * p.half + 1);
+  p.free_rel = float(opt.plane_free_space);
+  p.cos_grazing = float(std::cos(opt.plane_max_incidence_deg * M_PI / 180.0));
+  p.tex = float(opt.plane_uniform_std);
+  p.max_brightness_difference = float(opt.plane_max_brightness_difference);
+  p.min_ncc = float(opt.plane_min_ncc);
+  return p;
+}
+
+// A source view with its pose relative to the reference camera.
+struct Src {
+  const View* view;
+  const DepthNormal* map;
+  Eigen::Matrix3f R;  // ref camera -> source camera
+  Eigen::Vector3f t;
+};
+
+std::vector<Src> SourcesOf(const std::vector<View>& views, const std::vector<DepthNormal>& maps, const View& ref) {
+  std::vector<Src> srcs;
+  for (int s : ref.sources) {
+    const View& v = views[std::size_t(s)];
+    const Eigen::Matrix3f R = v.R * ref.R.transpose();
+    srcs.push_back({&v, &maps[std::size_t(s)], R, v.t - R * ref.t});
+  }
+  return srcs;
+}
+
+// The reference window around a pixel: its samples, mean and standard deviation.
+struct Window {
+  std::vector<float> values;
+  float mean = 0, std = 0;
+};
+
+void ReadWindow(const cv::Mat& gray, int row, int col, const FillParams& p, Window& w) {
+  float rsum = 0, rsum2 = 0;
+  for (int dy = -p.half, k = 0; dy <= p.half; ++dy)
+    for (int dx = -p.half; dx <= p.half; ++dx, ++k) {
+      w.values[std::size_t(k)] = gray.at<float>(row + dy * p.step, col + dx * p.step);
+      rsum += w.values[std::size_t(k)];
+      rsum2 += w.values[std::size_t(k)] * w.values[std::size_t(k)];
+    }
+  w.mean = rsum / float(p.nsamp);
+  w.std = std::sqrt(std::max(0.0f, rsum2 / float(p.nsamp) - w.mean * w.mean));
+}
+
+// The planes the ray meets within the view's depth range where they are, not too obliquely:
+// (depth, plane index), nearest first.
+void PlaneHits(const std::vector<ScenePlane>& planes, const View& ref, const Eigen::Vector3f& C,
+               const Eigen::Vector3f& ray_w, const FillParams& p, std::vector<std::pair<float, int>>& hits) {
+  hits.clear();
+  for (std::size_t i = 0; i < planes.size(); ++i) {
+    const ScenePlane& pl = planes[i];
+    const float denom = pl.n.dot(ray_w);
+    if (std::abs(denom) < p.cos_grazing * ray_w.norm()) continue;  // seen too obliquely
+    const float z = -(pl.n.dot(C) + pl.d) / denom;
+    if (!(z > ref.depth_min && z < ref.depth_max)) continue;
+    const Eigen::Vector3f X = C + z * ray_w;
+    if (!pl.Covers(X)) continue;
+    hits.emplace_back(z, int(i));
+  }
+  std::sort(hits.begin(), hits.end());
+}
+
+enum class SourceVerdict { kSeenThrough, kUnusable, kSame, kDifferent };
+
+// What source `s` says about point X (reference camera frame) on the plane n_c . X + d_c = 0:
+// it sees a surface behind the point (seen through), cannot judge it (behind the source,
+// occluded, the warped window leaves the image), or its window warped through the plane looks
+// the same as the reference's or not.
+SourceVerdict JudgeInSource(const Src& s, const View& ref, const Eigen::Vector3f& X, const Eigen::Vector3f& n_c,
+                            float d_c, int row, int col, const Window& rw, const FillParams& p) {
+  const Eigen::Vector3f Xs = s.R * X + s.t;
+  if (Xs.z() <= 0) return SourceVerdict::kUnusable;
+  const Eigen::Vector3f ps = s.view->K * Xs;
+  const float xs = ps.x() / ps.z(), ys = ps.y() / ps.z();
+  const float ds = NearestDepth(s.map->depth, xs, ys);
+  if (ds > 0 && Xs.z() < ds * (1 - p.free_rel)) return SourceVerdict::kSeenThrough;
+  if (ds > 0 && Xs.z() > ds * (1 + p.free_rel)) return SourceVerdict::kUnusable;  // occluded in this source
+  float ssum = 0, ssum2 = 0, cross = 0;
+  for (int dy = -p.half, k = 0; dy <= p.half; ++dy)
+    for (int dx = -p.half; dx <= p.half; ++dx, ++k) {
+      const Eigen::Vector3f r = ref.Kinv * Eigen::Vector3f(float(col + dx * p.step), float(row + dy * p.step), 1.0f);
+      const float denom = n_c.dot(r);
+      if (std::abs(denom) < 1e-9f) return SourceVerdict::kUnusable;
+      const Eigen::Vector3f q = s.view->K * (s.R * ((-d_c / denom) * r) + s.t);
+      float val = 0;
+      if (q.z() <= 0 || !Sample(s.view->gray, q.x() / q.z(), q.y() / q.z(), val)) return SourceVerdict::kUnusable;
+      ssum += val;
+      ssum2 += val * val;
+      cross += val * rw.values[std::size_t(k)];
+    }
+  const float smean = ssum / float(p.nsamp);
+  const float sstd = std::sqrt(std::max(0.0f, ssum2 / float(p.nsamp) - smean * smean));
+  bool same = false;
+  if (rw.std < p.tex && sstd < p.tex) {
+    same = std::abs(smean - rw.mean) < p.max_brightness_difference;
+  } else if (rw.std >= p.tex && sstd >= p.tex) {
+    const float ncc = (cross / float(p.nsamp) - rw.mean * smean) / (rw.std * sstd);
+    same = ncc > p.min_ncc;
+  }
+  return same ? SourceVerdict::kSame : SourceVerdict::kDifferent;
+}
+
 }  // namespace
 
 std::size_t FillFromScenePlanes(const std::vector<View>& views, const std::vector<DepthNormal>& maps,
@@ -43,59 +157,23 @@ std::size_t FillFromScenePlanes(const std::vector<View>& views, const std::vecto
   out = kept;
   if (planes.empty()) return 0;
   const Eigen::Vector3f C = ref.Center();
-  struct Src {
-    const View* view;
-    const DepthNormal* map;
-    Eigen::Matrix3f R;  // ref camera -> source camera
-    Eigen::Vector3f t;
-  };
-  std::vector<Src> srcs;
-  for (int s : ref.sources) {
-    const View& v = views[std::size_t(s)];
-    const Eigen::Matrix3f R = v.R * ref.R.transpose();
-    srcs.push_back({&v, &maps[std::size_t(s)], R, v.t - R * ref.t});
-  }
-  const int half = opt.window_radius / std::max(1, opt.window_step);
-  const int step = std::max(1, opt.window_step);
-  const int margin = half * step;
-  const float free_rel = float(opt.plane_free_space);
-  const float cos_grazing = float(std::cos(opt.plane_max_incidence_deg * M_PI / 180.0));
-  const int nsamp = (2 * half + 1) * (2 * half + 1);
-  const float tex = float(opt.plane_uniform_std);
-  std::vector<float> rv(static_cast<std::size_t>(nsamp));
+  const std::vector<Src> srcs = SourcesOf(views, maps, ref);
+  const FillParams p = FillParamsOf(opt);
+  const int margin = p.half * p.step;
+  Window rw;
+  rw.values.resize(static_cast<std::size_t>(p.nsamp));
   std::vector<std::pair<float, int>> hits;
   std::size_t filled = 0;
 
   for (int row = margin; row < ref.height - margin; ++row)
     for (int col = margin; col < ref.width - margin; ++col) {
       if (kept.depth.at(row, col) > 0) continue;
-      // Reference window, the same whichever plane is tried.
-      float rsum = 0, rsum2 = 0;
-      for (int dy = -half, k = 0; dy <= half; ++dy)
-        for (int dx = -half; dx <= half; ++dx, ++k) {
-          rv[std::size_t(k)] = ref.gray.at<float>(row + dy * step, col + dx * step);
-          rsum += rv[std::size_t(k)];
-          rsum2 += rv[std::size_t(k)] * rv[std::size_t(k)];
-        }
-      const float rmean = rsum / float(nsamp);
-      const float rstd = std::sqrt(std::max(0.0f, rsum2 / float(nsamp) - rmean * rmean));
-      if (rstd >= tex && opt.plane_min_ncc > 1) continue;  // textured: PatchMatch's verdict stands
+      ReadWindow(ref.gray, row, col, p, rw);  // the same whichever plane is tried
+      if (rw.std >= p.tex && opt.plane_min_ncc > 1) continue;  // textured: PatchMatch's verdict stands
       const Eigen::Vector3f ray_c = ref.Kinv * Eigen::Vector3f(float(col), float(row), 1.0f);
-      const Eigen::Vector3f ray_w = ref.R.transpose() * ray_c;
-      hits.clear();
-      for (std::size_t p = 0; p < planes.size(); ++p) {
-        const ScenePlane& pl = planes[p];
-        const float denom = pl.n.dot(ray_w);
-        if (std::abs(denom) < cos_grazing * ray_w.norm()) continue;  // seen too obliquely
-        const float z = -(pl.n.dot(C) + pl.d) / denom;
-        if (!(z > ref.depth_min && z < ref.depth_max)) continue;
-        const Eigen::Vector3f X = C + z * ray_w;
-        if (!pl.Covers(X)) continue;
-        hits.emplace_back(z, int(p));
-      }
-      std::sort(hits.begin(), hits.end());
-      for (const auto& [z, p] : hits) {
-        const ScenePlane& pl = planes[std::size_t(p)];
+      PlaneHits(planes, ref, C, ref.R.transpose() * ray_c, p, hits);
+      for (const auto& [z, pi] : hits) {
+        const ScenePlane& pl = planes[std::size_t(pi)];
         // The plane in the reference camera's frame: n_c . X + d_c = 0.
         const Eigen::Vector3f n_c = ref.R * pl.n;
         const float d_c = pl.d - n_c.dot(ref.t);
@@ -103,48 +181,12 @@ std::size_t FillFromScenePlanes(const std::vector<View>& views, const std::vecto
         bool seen_through = false;
         int agree = 0;
         for (const Src& s : srcs) {
-          const Eigen::Vector3f Xs = s.R * X + s.t;
-          if (Xs.z() <= 0) continue;
-          const Eigen::Vector3f ps = s.view->K * Xs;
-          const float xs = ps.x() / ps.z(), ys = ps.y() / ps.z();
-          const float ds = NearestDepth(s.map->depth, xs, ys);
-          if (ds > 0 && Xs.z() < ds * (1 - free_rel)) {
-            seen_through = true;  // the source sees a surface behind the point
+          const SourceVerdict v = JudgeInSource(s, ref, X, n_c, d_c, row, col, rw, p);
+          if (v == SourceVerdict::kSeenThrough) {
+            seen_through = true;
             break;
           }
-          if (ds > 0 && Xs.z() > ds * (1 + free_rel)) continue;  // occluded in this source
-          // The window warped into the source through the plane.
-          float ssum = 0, ssum2 = 0, cross = 0;
-          bool inside = true;
-          for (int dy = -half, k = 0; dy <= half && inside; ++dy)
-            for (int dx = -half; dx <= half; ++dx, ++k) {
-              const Eigen::Vector3f r = ref.Kinv * Eigen::Vector3f(float(col + dx * step), float(row + dy * step), 1.0f);
-              const float denom = n_c.dot(r);
-              if (std::abs(denom) < 1e-9f) {
-                inside = false;
-                break;
-              }
-              const Eigen::Vector3f q = s.view->K * (s.R * ((-d_c / denom) * r) + s.t);
-              float val = 0;
-              if (q.z() <= 0 || !Sample(s.view->gray, q.x() / q.z(), q.y() / q.z(), val)) {
-                inside = false;
-                break;
-              }
-              ssum += val;
-              ssum2 += val * val;
-              cross += val * rv[std::size_t(k)];
-            }
-          if (!inside) continue;
-          const float smean = ssum / float(nsamp);
-          const float sstd = std::sqrt(std::max(0.0f, ssum2 / float(nsamp) - smean * smean));
-          bool same = false;
-          if (rstd < tex && sstd < tex) {
-            same = std::abs(smean - rmean) < float(opt.plane_max_brightness_difference);
-          } else if (rstd >= tex && sstd >= tex) {
-            const float ncc = (cross / float(nsamp) - rmean * smean) / (rstd * sstd);
-            same = ncc > float(opt.plane_min_ncc);
-          }
-          agree += same;
+          agree += v == SourceVerdict::kSame;
         }
         if (seen_through) continue;  // try the next plane along the ray
         if (agree >= opt.plane_min_views) {
