@@ -23,7 +23,8 @@ using align::PlaneInfo;
 // points3D) gives few voxels or little of them on planes: then again with finer voxels and more
 // tolerant region growing, still all relative to the cloud, keeping the better of the two.
 geometry::PlaneAnalysis AnalyseCloud(const PointCloud& cloud, const AlignOptions& opt, const std::string& source) {
-  const geometry::PlaneAnalysisOptions ao = geometry::PlaneAnalysisOptionsOf(opt, opt.voxel_factor, opt.min_region_voxels);
+  const geometry::PlaneAnalysisOptions ao =
+      geometry::PlaneAnalysisOptionsOf(opt, opt.voxel_factor, opt.min_region_voxels);
   geometry::PlaneAnalysis a = geometry::AnalysePlanes(cloud.positions, ao, source);
   auto planar_share = [](const geometry::PlaneAnalysis& an) {
     double w = 0;

@@ -199,10 +199,7 @@ std::optional<ScenePlane> WallTowards(const std::vector<ScenePoint>& pts, const 
 
 }  // namespace
 
-// Manhattan walls: vertical planes perpendicular to the floor and to each other, one per
-// direction that has a wall beyond every camera, bounded by the room's extent (0.2-99.8 % of the
-// points along it, floor to the 99.5 % height). Skirting boards (up to `skirting` above the
-// floor) stand proud of the wall and are left out of the placement.
+// The walls in turn: the yaw first, then one wall towards each of the four directions.
 std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const std::vector<Eigen::Vector3f>& centers,
                                        const ScenePlane& floor, float thr, float cell, float skirting) {
   std::vector<ScenePlane> walls;
