@@ -3,4 +3,5 @@
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 metricsfm_add_stage(align
   SOURCES camera_up.cpp vertical_lines.cpp plane_up.cpp floor.cpp align.cpp
-  DEPS metricsfm_geometry metricsfm_segment metricsfm_io opencv_core opencv_imgcodecs opencv_imgproc OpenMP::OpenMP_CXX)
+  DEPS metricsfm_geometry metricsfm_segment metricsfm_io metricsfm_common opencv_core opencv_imgcodecs opencv_imgproc
+       OpenMP::OpenMP_CXX)

@@ -2,4 +2,4 @@
 # segments; also the WS/aligned/ writers and readers.
 metricsfm_add_stage(segment
   SOURCES segment.cpp aligned_io.cpp
-  DEPS metricsfm_geometry metricsfm_io nlohmann_json::nlohmann_json)
+  DEPS metricsfm_geometry metricsfm_io metricsfm_common nlohmann_json::nlohmann_json)
