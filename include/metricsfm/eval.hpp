@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "metricsfm/options.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/similarity.hpp"
 
