@@ -10,7 +10,7 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${1:-$ROOT/build}
 OUT=${2:-/tmp/metricsfm-bench-dense}
 CASES=${3:-demo default}
-BENCH=$BUILD/tests/dense/bench_dense
+BENCH=$BUILD/bench/bench_dense
 [ -x "$BENCH" ] || { echo "dense_synth.sh: $BENCH not built (cmake --build $BUILD --target bench_dense)" >&2; exit 6; }
 mkdir -p "$OUT"
 echo "machine: $(nproc) cores, $(uname -m); $(date -u +%FT%TZ); load $(cut -d' ' -f1-3 /proc/loadavg)"

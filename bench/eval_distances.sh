@@ -4,7 +4,7 @@
 set -e
 BUILD=${1:-build}
 N=${2:-1000000}
-BIN="$BUILD/tests/eval/bench_eval_distances"
+BIN="$BUILD/bench/bench_eval_distances"
 [ -x "$BIN" ] || { echo "build $BIN first: cmake --build $BUILD --target bench_eval_distances" >&2; exit 1; }
 for threads in 1 2; do
   for run in 1 2 3; do "$BIN" "$N" "$threads"; done

@@ -5,7 +5,7 @@
 set -euo pipefail
 build=${1:-build}
 rooms=${2:-20}
-bin="$build/tests/refine/bench_scale_synth"
+bin="$build/bench/bench_scale_synth"
 [ -x "$bin" ] || { echo "bench_scale_synth not built in $build (cmake --build $build --target bench_scale_synth)" >&2; exit 6; }
 "$bin" exact "$rooms" 1 0.03 | tail -1
 "$bin" drawn "$rooms" 101 0.03 | tail -1

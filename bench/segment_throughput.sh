@@ -4,7 +4,7 @@
 # against PCL's stock pipeline in the same process. Usage: bench/segment_throughput.sh [BUILD_DIR]
 set -e
 BUILD=${1:-build}
-BIN=$BUILD/tests/segment/bench_segment
+BIN=$BUILD/bench/bench_segment
 [ -x "$BIN" ] || { echo "segment_throughput: $BIN not built (cmake --build $BUILD --target bench_segment)" >&2; exit 6; }
 for s in 0.02 0.01; do
   echo "== generated room scan, spacing $s m"

@@ -1,1 +1,1 @@
-metricsfm_add_test(test_align SOURCES test_align.cpp test_align_tum.cpp test_vertical_lines.cpp align_fixture.cpp DEPS metricsfm_align metricsfm_synth)
+metricsfm_add_test(test_align SOURCES test_align.cpp test_align_tum.cpp test_vertical_lines.cpp DEPS metricsfm_align metricsfm_synth)

@@ -7,11 +7,11 @@
 #include <limits>
 #include <random>
 
-#include "../test_util.hpp"
-#include "align_fixture.hpp"
 #include "metricsfm/align.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/progress.hpp"
+#include "support/synth_room.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 using test::AngleDeg;

@@ -7,13 +7,13 @@
 #include <map>
 #include <sstream>
 
-#include "../sfm_fixture.hpp"
-#include "../test_util.hpp"
 #include "metricsfm/align.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/progress.hpp"
 #include "metricsfm/sfm/reconstruct.hpp"
-#include "align_fixture.hpp"
+#include "support/similarity_fit.hpp"
+#include "support/synth_room.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;

@@ -9,11 +9,11 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "../test_util.hpp"
-#include "align_fixture.hpp"
 #include "metricsfm/align.hpp"
 #include "metricsfm/io/reconstruction.hpp"
 #include "metricsfm/progress.hpp"
+#include "support/synth_room.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 

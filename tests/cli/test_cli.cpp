@@ -5,28 +5,15 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/sfm/colmap_runner.hpp"
+#include "support/cli.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 
-namespace {
-
-struct Result {
-  int rc;
-  std::string out;
-};
-
-Result RunCli(std::vector<std::string> args) {
-  args.insert(args.begin(), METRICSFM_BINARY);
-  Result r{0, ""};
-  r.rc = RunProcess(args, {}, [&](const std::string& l) { r.out += l + "\n"; });
-  return r;
-}
-
-}  // namespace
+using test::RunCli;
 
 TEST(Cli, Version) {
   const auto r = RunCli({"--version"});

@@ -6,8 +6,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../test_util.hpp"
-#include "dense_eval.hpp"
 #include "metricsfm/dense.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
@@ -16,7 +14,10 @@
 #include "metricsfm/sfm/colmap_runner.hpp"
 #include "metricsfm/sfm/reconstruct.hpp"
 #include "metricsfm/synth.hpp"
-#include "synth/tracer.hpp"
+#include "support/dense_score.hpp"
+#include "support/scene_rays.hpp"
+#include "support/test_util.hpp"
+#include "support/truth_model.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;
@@ -34,30 +35,17 @@ DenseMap Ramp(int w, int h, int c) {
 // The truth of a generated scene as a COLMAP model, with exact points on a grid of pixels of
 // every image, tracked through the images that see them (stereo_fusion picks the images it
 // checks a pixel against from the points the model's images share).
-Reconstruction TruthModel(const SynthScene& scene) {
-  Reconstruction model;
-  Camera cam = scene.camera;
-  cam.camera_id = 1;
-  model.cameras[1] = cam;
-  for (std::size_t i = 0; i < scene.poses.size(); ++i) {
-    const SynthCameraPose& p = scene.poses[i];
-    Image im;
-    im.image_id = std::uint32_t(i + 1);
-    im.camera_id = 1;
-    im.name = p.name + ".jpg";  // as WriteSynthDataset names the files (JPEG quality > 0)
-    const Eigen::Matrix3d R = p.R_cam_to_world.transpose();
-    im.qvec = RotationToQuaternion(R);
-    im.tvec = -R * p.center;
-    model.images[im.image_id] = im;
-  }
-  const synth::Tracer tracer(scene);
+Reconstruction TruthModelWithPoints(const SynthScene& scene) {
+  Reconstruction model = test::TruthModel(scene, ".jpg");  // as WriteSynthDataset names the files (JPEG quality > 0)
+  const Camera& cam = model.cameras.at(1);
+  const test::SceneRays rays(scene);
   std::uint64_t next_id = 1;
   for (const auto& pose : scene.poses) {
     for (int gy = 1; gy < 8; ++gy)
       for (int gx = 1; gx < 10; ++gx) {
         const Eigen::Vector2d px(cam.width * gx / 10.0, cam.height * gy / 8.0);
-        synth::Hit hit;
-        if (!tracer.Trace(pose.center, pose.R_cam_to_world * cam.Unproject(px), hit)) continue;
+        test::RayHit hit;
+        if (!rays.Cast(pose.center, pose.R_cam_to_world * cam.Unproject(px), hit)) continue;
         const Eigen::Vector3d X = pose.center + hit.t * (pose.R_cam_to_world * cam.Unproject(px));
         Point3D pt;
         pt.point3D_id = next_id;
@@ -66,9 +54,9 @@ Reconstruction TruthModel(const SynthScene& scene) {
           const Eigen::Vector3d Xc = im.RotationWorldToCamera() * X + im.tvec;
           const auto p = cam.Project(Xc);
           if (!p || p->x() < 0 || p->y() < 0 || p->x() >= double(cam.width) || p->y() >= double(cam.height)) continue;
-          synth::Hit h2;
+          test::RayHit h2;
           const Eigen::Vector3d C = im.ProjectionCenter();
-          if (!tracer.Trace(C, X - C, h2) || std::abs(h2.t - 1.0) > 1e-3) continue;  // occluded
+          if (!rays.Cast(C, X - C, h2) || std::abs(h2.t - 1.0) > 1e-3) continue;  // occluded
           pt.track.push_back({id, std::uint32_t(im.points2D.size())});
           im.points2D.push_back({*p, next_id});
         }
@@ -131,7 +119,7 @@ TEST(DenseFusion, ExactSyntheticDepthsFuseOntoTheSurface) {
   cfg.supersample = 1;
   WriteSynthDataset(cfg, dir / "scene");
   const SynthScene scene = GenerateScene(cfg);
-  WriteModel(TruthModel(scene), dir / "truth_model", ModelFormat::kBinary);
+  WriteModel(TruthModelWithPoints(scene), dir / "truth_model", ModelFormat::kBinary);
   const ColmapRunner colmap(dir / "log");
   const DenseLayout layout{dir / "dense"};
   colmap.Run("image_undistorter", "image_undistorter",
@@ -139,7 +127,7 @@ TEST(DenseFusion, ExactSyntheticDepthsFuseOntoTheSurface) {
               "--output_path", layout.root.string(), "--output_type", "COLMAP"});
 
   const Reconstruction und = ReadModel(layout.sparse());
-  const synth::Tracer tracer(scene);
+  const test::SceneRays rays(scene);
   for (const auto& [id, im] : und.images) {
     const Camera& cam = und.cameras.at(im.camera_id);
     const int w = int(cam.width) / 2, h = int(cam.height) / 2;
@@ -151,8 +139,8 @@ TEST(DenseFusion, ExactSyntheticDepthsFuseOntoTheSurface) {
       for (int c = 0; c < w; ++c) {
         // Map pixel (c, r) is image point (c / sx, r / sy), as stereo_fusion scales K.
         const Eigen::Vector3d ray = cam.Unproject({c / sx, r / sy});  // z = 1: t is the depth
-        synth::Hit hit;
-        if (!tracer.Trace(C, R.transpose() * ray, hit)) continue;
+        test::RayHit hit;
+        if (!rays.Cast(C, R.transpose() * ray, hit)) continue;
         depth.at(r, c) = float(hit.t);
         Eigen::Vector3d n = R * hit.normal;
         if (n.dot(ray) > 0) n = -n;

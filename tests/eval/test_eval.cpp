@@ -13,8 +13,9 @@
 #include "metricsfm/io/reconstruction.hpp"
 #include "metricsfm/progress.hpp"
 #include "metricsfm/synth.hpp"
-#include "../sfm_fixture.hpp"
-#include "../test_util.hpp"
+#include "support/box_room.hpp"
+#include "support/similarity_fit.hpp"
+#include "support/test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace metricsfm;
@@ -501,20 +502,7 @@ TEST_F(EvalBadInput, MillimetresNoOverlapEmpty) {
 TEST_F(EvalSynthetic, WorkspaceHeightsFloorAndStage) {
   TempDir tmp;
   const fs::path ws = tmp / "ws";
-  PointCloud room;
-  const Eigen::Vector3f size(5, 4, 2.6f);
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side) {
-      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-      for (float u = 0; u <= size[a]; u += 0.04f)
-        for (float v = 0; v <= size[b]; v += 0.04f) {
-          Eigen::Vector3f p;
-          p[axis] = side ? size[axis] : 0.0f;
-          p[a] = u;
-          p[b] = v;
-          room.positions.push_back(p);
-        }
-    }
+  PointCloud room = test::BoxRoomScan(Eigen::Vector3f(5, 4, 2.6f), 0.04f);
   for (float u = 1; u <= 2.2f; u += 0.02f)  // table top, 1.2 x 0.8 m, and a cabinet as an L-shaped asymmetry
     for (float v = 1; v <= 1.8f; v += 0.02f) room.positions.emplace_back(u, v, 0.74f);
   for (float u = 3.5f; u <= 4.9f; u += 0.02f)

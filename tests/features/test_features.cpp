@@ -4,9 +4,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/features.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;

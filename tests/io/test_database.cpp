@@ -5,10 +5,10 @@
 #include <fstream>
 #include <random>
 
-#include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/database.hpp"
 #include "metricsfm/sfm/colmap_runner.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 

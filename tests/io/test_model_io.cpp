@@ -6,10 +6,10 @@
 #include <random>
 #include <sstream>
 
-#include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/io/reconstruction.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 

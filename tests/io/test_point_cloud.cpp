@@ -6,9 +6,9 @@
 #include <random>
 #include <sstream>
 
-#include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/point_cloud.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 

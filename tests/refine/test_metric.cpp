@@ -11,14 +11,14 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "../test_util.hpp"
-#include "metric_fixture.hpp"
 #include "metricsfm/align.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/progress.hpp"
 #include "metricsfm/refine.hpp"
 #include "metricsfm/segment.hpp"
-#include "scene_segments.hpp"
+#include "support/metric_case.hpp"
+#include "support/scene_segments.hpp"
+#include "support/test_util.hpp"
 
 namespace fs = std::filesystem;
 

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <random>
 
-#include "metric_fixture.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/camera_models.hpp"
 #include "metricsfm/refine.hpp"
+#include "support/metric_case.hpp"
 
 namespace metricsfm {
 namespace {

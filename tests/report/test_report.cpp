@@ -12,10 +12,14 @@
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/progress.hpp"
 #include "metricsfm/report.hpp"
-#include "../test_util.hpp"
+#include "support/box_room.hpp"
+#include "support/chromium.hpp"
+#include "support/test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace metricsfm;
+using metricsfm::test::Chromium;
+using metricsfm::test::RenderInChromium;
 using metricsfm::test::TempDir;
 
 namespace {
@@ -44,44 +48,11 @@ void MakeWorkspace(const fs::path& ws, bool with_transform, const std::string& s
 
 // A closed box room, 5 x 4 x 2.6 m, sampled every 5 cm.
 PointCloud BoxRoom() {
-  PointCloud c;
-  const Eigen::Vector3f size(5, 4, 2.6f);
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side) {
-      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-      for (float u = 0; u <= size[a]; u += 0.05f)
-        for (float v = 0; v <= size[b]; v += 0.05f) {
-          Eigen::Vector3f p;
-          p[axis] = side ? size[axis] : 0.0f;
-          p[a] = u;
-          p[b] = v;
-          c.positions.push_back(p);
-        }
-    }
+  PointCloud c = test::BoxRoomScan(Eigen::Vector3f(5, 4, 2.6f), 0.05f);
   // A table top at 0.74 m, so that the height histogram has a furniture peak.
   for (float u = 1; u <= 2.2f; u += 0.03f)
     for (float v = 1; v <= 1.8f; v += 0.03f) c.positions.emplace_back(u, v, 0.74f);
   return c;
-}
-
-std::string Chromium() {
-  for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser"})
-    if (fs::exists(p)) return p;
-  return "";
-}
-
-// Screenshot and DOM of a page through headless Chromium; false when it fails to run.
-bool RenderInChromium(const fs::path& page, const fs::path& png, std::string& dom) {
-  const std::string chrome = Chromium();
-  const fs::path profile = png.parent_path() / "chromium-profile";
-  const std::string common = "timeout 90 " + chrome + " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run " +
-                             "--user-data-dir=" + profile.string() + " --window-size=1000,1600 ";
-  const fs::path dom_file = png.parent_path() / (png.stem().string() + ".dom.html");
-  const std::string url = "file://" + fs::absolute(page).string();
-  if (std::system((common + "--screenshot=" + png.string() + " '" + url + "' >/dev/null 2>&1").c_str()) != 0) return false;
-  if (std::system((common + "--dump-dom '" + url + "' > " + dom_file.string() + " 2>/dev/null").c_str()) != 0) return false;
-  dom = ReadFileToString(dom_file);
-  return fs::exists(png);
 }
 
 void ExpectNotBlank(const fs::path& png) {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "../test_util.hpp"
 #include "metricsfm/scale.hpp"
+#include "support/test_util.hpp"
 
 namespace metricsfm {
 namespace {

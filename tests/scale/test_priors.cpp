@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "metricsfm/scale.hpp"
-#include "../test_util.hpp"
+#include "support/test_util.hpp"
 
 namespace metricsfm {
 namespace {

@@ -11,7 +11,7 @@
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/scale.hpp"
-#include "scene_segments.hpp"
+#include "support/scene_segments.hpp"
 
 namespace metricsfm {
 namespace {

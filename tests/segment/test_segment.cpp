@@ -7,12 +7,12 @@
 #include <map>
 #include <random>
 
-#include "../align/align_fixture.hpp"
-#include "../test_util.hpp"
 #include "metricsfm/align.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/progress.hpp"
 #include "metricsfm/segment.hpp"
+#include "support/synth_room.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;

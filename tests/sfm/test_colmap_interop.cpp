@@ -4,11 +4,11 @@
 
 #include <regex>
 
-#include "../test_util.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/sfm/colmap_runner.hpp"
 #include "metricsfm/sfm/reconstruct.hpp"
 #include "metricsfm/synth.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <thread>
 
-#include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/sfm/colmap_runner.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 

@@ -4,11 +4,11 @@
 #include <numeric>
 #include <random>
 
-#include "../test_util.hpp"
 #include "metricsfm/features.hpp"
 #include "metricsfm/io/database.hpp"
 #include "metricsfm/sfm/matching.hpp"
 #include "metricsfm/synth.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;

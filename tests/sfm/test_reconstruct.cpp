@@ -6,11 +6,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/sfm/reconstruct.hpp"
 #include "metricsfm/synth.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;

@@ -5,12 +5,12 @@
 #include <opencv2/videoio.hpp>
 #include <set>
 
-#include "../sfm_fixture.hpp"
-#include "../test_util.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/sfm/reconstruct.hpp"
 #include "metricsfm/synth.hpp"
+#include "support/similarity_fit.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;

@@ -11,10 +11,10 @@
 #include <random>
 #include <string>
 
-#include "metric_fixture.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/progress.hpp"
-#include "scene_segments.hpp"
+#include "support/metric_case.hpp"
+#include "support/scene_segments.hpp"
 
 using namespace metricsfm;
 

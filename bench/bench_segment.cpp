@@ -16,7 +16,7 @@
 #include <cstring>
 #include <string>
 
-#include "../../src/segment/planes.hpp"
+#include "../src/segment/planes.hpp"
 #include "metricsfm/align.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/progress.hpp"

@@ -1,4 +1,4 @@
-#include "scene_segments.hpp"
+#include "support/scene_segments.hpp"
 
 #include <cmath>
 #include <map>

@@ -1,4 +1,4 @@
-#include "sfm_fixture.hpp"
+#include "support/similarity_fit.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

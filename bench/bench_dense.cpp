@@ -12,13 +12,13 @@
 #include <map>
 #include <string>
 
-#include "dense_eval.hpp"
 #include "metricsfm/dense.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/progress.hpp"
 #include "metricsfm/sfm/reconstruct.hpp"
 #include "metricsfm/synth.hpp"
+#include "support/dense_score.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-#include "dense_eval.hpp"
+#include "support/dense_score.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "sfm_fixture.hpp"
-#include "synth/tracer.hpp"
+#include "support/scene_rays.hpp"
+#include "support/similarity_fit.hpp"
 
 namespace fs = std::filesystem;
 
@@ -136,7 +136,7 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
   score.median_error_m = errors[errors.size() / 2];
 
   // Completeness over the scan points some truth camera sees.
-  const synth::Tracer tracer(scene);
+  const SceneRays rays(scene);
   const Camera& cam = scene.camera;
   const Grid fused_grid(pts, kCell);
   std::size_t visible = 0, covered = 0;
@@ -150,8 +150,8 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
       const Eigen::Vector3d pc = pose.R_cam_to_world.transpose() * dir;
       const auto px = cam.Project(pc);
       if (!px || px->x() < 0 || px->y() < 0 || px->x() >= double(cam.width) || px->y() >= double(cam.height)) continue;
-      synth::Hit hit;
-      if (!tracer.Trace(pose.center, dir, hit)) continue;
+      RayHit hit;
+      if (!rays.Cast(pose.center, dir, hit)) continue;
       if (std::abs(hit.t - 1.0) * dir.norm() < 0.02 && ++views >= min_views) break;
     }
     if (views < min_views) continue;

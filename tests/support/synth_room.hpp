@@ -4,24 +4,14 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <random>
 
 #include "metricsfm/align.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/io/reconstruction.hpp"
 #include "metricsfm/synth.hpp"
+#include "support/random_transforms.hpp"
 
 namespace metricsfm::test {
-
-struct Similarity {
-  double scale = 1;
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Eigen::Vector3d Apply(const Eigen::Vector3d& p) const { return scale * R * p + t; }
-};
-
-// A uniformly random rotation, scale 10^U(log_lo, log_hi), translation of a few room sizes.
-Similarity RandomSimilarity(std::mt19937_64& rng, double log10_lo = -2, double log10_hi = 2);
 
 struct SynthRoomInput {
   SynthScene scene;           // truth: metres, z up, floor at z = 0

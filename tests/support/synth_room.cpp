@@ -1,20 +1,12 @@
-#include "align_fixture.hpp"
+#include "support/synth_room.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
-namespace metricsfm::test {
+#include "support/truth_model.hpp"
 
-Similarity RandomSimilarity(std::mt19937_64& rng, double log10_lo, double log10_hi) {
-  std::normal_distribution<double> g;
-  std::uniform_real_distribution<double> u(log10_lo, log10_hi);
-  Similarity s;
-  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
-  s.R = q.normalized().toRotationMatrix();
-  s.scale = std::pow(10.0, u(rng));
-  s.t = s.scale * 5.0 * Eigen::Vector3d(g(rng), g(rng), g(rng));
-  return s;
-}
+namespace metricsfm::test {
 
 PointCloud Transform(const PointCloud& cloud, const Similarity& sim) {
   PointCloud out = cloud;
@@ -46,24 +38,10 @@ SynthRoomInput MakeSynthRoom(std::uint64_t seed, double spacing, const Similarit
   r.cloud = Transform(SampleScan(r.scene, spacing), sim);
   r.cloud.normals.clear();  // a reconstruction's cloud comes without trustworthy normals
   r.cloud.fields.clear();
-  Reconstruction truth;
-  truth.cameras[1] = r.scene.camera;
-  truth.cameras[1].camera_id = 1;
   double h = 0;
-  std::uint32_t id = 1;
-  for (const auto& pose : r.scene.poses) {
-    Image im;
-    im.image_id = id++;
-    im.camera_id = 1;
-    im.name = pose.name;
-    const Eigen::Matrix3d R = pose.R_cam_to_world.transpose();
-    im.qvec = RotationToQuaternion(R);
-    im.tvec = -R * pose.center;
-    truth.images[im.image_id] = im;
-    h += pose.center.z();
-  }
+  for (const auto& pose : r.scene.poses) h += pose.center.z();
   r.mean_camera_height = h / static_cast<double>(r.scene.poses.size());
-  r.cameras = Transform(truth, sim);
+  r.cameras = Transform(TruthModel(r.scene), sim);
   r.true_up = sim.R * Eigen::Vector3d::UnitZ();
   return r;
 }

@@ -1,0 +1,1 @@
+metricsfm_add_test(test_common SOURCES test_progress.cpp)

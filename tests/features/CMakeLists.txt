@@ -1,0 +1,1 @@
+metricsfm_add_test(test_features SOURCES test_features.cpp DEPS metricsfm_features opencv_imgproc)

@@ -1,0 +1,30 @@
+#include "support/chromium.hpp"
+
+#include <cstdlib>
+
+#include "metricsfm/io/atomic_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace metricsfm::test {
+
+std::string Chromium() {
+  for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser"})
+    if (fs::exists(p)) return p;
+  return "";
+}
+
+bool RenderInChromium(const fs::path& page, const fs::path& png, std::string& dom) {
+  const std::string chrome = Chromium();
+  const fs::path profile = png.parent_path() / "chromium-profile";
+  const std::string common = "timeout 90 " + chrome + " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run " +
+                             "--user-data-dir=" + profile.string() + " --window-size=1000,1600 ";
+  const fs::path dom_file = png.parent_path() / (png.stem().string() + ".dom.html");
+  const std::string url = "file://" + fs::absolute(page).string();
+  if (std::system((common + "--screenshot=" + png.string() + " '" + url + "' >/dev/null 2>&1").c_str()) != 0) return false;
+  if (std::system((common + "--dump-dom '" + url + "' > " + dom_file.string() + " 2>/dev/null").c_str()) != 0) return false;
+  dom = ReadFileToString(dom_file);
+  return fs::exists(png);
+}
+
+}  // namespace metricsfm::test
