@@ -69,6 +69,48 @@ TEST(Features, RootSiftDescriptorsAreUnitLengthTimes512) {
   }
 }
 
+// RootSIFT is the square root of the L1-normalised descriptor, so its squares, normalised to sum 1,
+// are the plain descriptor normalised to sum 1: the same histogram. A flag that changes nothing,
+// or that L2-normalises both ways, fails this.
+TEST(Features, RootSiftSquaredIsThePlainDescriptorL1Normalised) {
+  test::TempDir dir;
+  cv::Mat img(240, 320, CV_8UC1);
+  cv::randu(img, 0, 255);
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 1.5);
+  cv::imwrite((dir / "noise.png").string(), img);
+  Keypoints k[2];
+  Descriptors d[2];
+  for (int root = 0; root < 2; ++root) {
+    FeatureOptions o;
+    o.root_sift = root == 1;
+    o.max_features = 300;
+    ExtractSift(dir / "noise.png", o, k[root], d[root]);
+  }
+  ASSERT_GT(d[0].size(), 50u);
+  ASSERT_EQ(k[0].data, k[1].data) << "the flag must change the descriptors only";
+  ASSERT_EQ(d[0].size(), d[1].size());
+  std::size_t differ = 0;
+  double worst = 0;
+  for (std::size_t i = 0; i < d[0].size(); ++i) {
+    double plain_sum = 0, root_sq_sum = 0;
+    for (std::size_t j = 0; j < 128; ++j) {
+      const double r = d[1].data[i * 128 + j];
+      plain_sum += d[0].data[i * 128 + j];
+      root_sq_sum += r * r;
+    }
+    bool same = true;
+    for (std::size_t j = 0; j < 128; ++j) {
+      const double r = d[1].data[i * 128 + j];
+      worst = std::max(worst, std::abs(r * r / root_sq_sum - d[0].data[i * 128 + j] / plain_sum));
+      same = same && d[0].data[i * 128 + j] == d[1].data[i * 128 + j];
+    }
+    differ += same ? 0 : 1;
+  }
+  // Byte rounding moves a share by at most ~0.001 (a RootSIFT byte of 250 is off by 0.5).
+  EXPECT_LT(worst, 0.003);
+  EXPECT_EQ(differ, d[0].size()) << "RootSIFT and plain SIFT descriptors must differ";
+}
+
 TEST(Features, LargeImagesAreReducedAndKeypointsScaledBack) {
   test::TempDir dir;
   cv::imwrite((dir / "big.png").string(), Blobs(2));  // 640 x 480

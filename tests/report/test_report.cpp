@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <regex>
 
 #include "metricsfm/eval.hpp"
 #include "metricsfm/io/atomic_file.hpp"
@@ -30,6 +31,30 @@ void WriteText(const fs::path& p, const std::string& s) {
 }
 
 bool Contains(const std::string& page, const std::string& what) { return page.find(what) != std::string::npos; }
+
+// The first reference that would load something from outside the page (src=, href= or url( with a
+// scheme other than data:, or a protocol-relative //host), or "" when there is none. Namespace
+// declarations (xmlns="http://www.w3.org/2000/svg") name a namespace and load nothing.
+std::string ExternalResource(const std::string& page) {
+  static const std::regex ref(R"re((?:\b(?:src|href)\s*=\s*["']?|url\(\s*["']?)\s*(//|[A-Za-z][A-Za-z0-9+.-]*:)[^"'\s)>]*)re",
+                              std::regex::icase);
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), ref); it != std::sregex_iterator(); ++it) {
+    const std::string scheme = (*it)[1].str();
+    if (scheme != "data:" && scheme != "DATA:") return it->str();
+  }
+  return "";
+}
+
+TEST(ExternalResourceCheck, FindsLoadsAndAllowsNamespaces) {
+  EXPECT_EQ(ExternalResource(R"t(<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink">)t"), "");
+  EXPECT_EQ(ExternalResource(R"t(<img src="data:image/png;base64,AAAA"> <a href="#top">)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<img src="https://example.com/a.png">)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<link rel="stylesheet" href='http://cdn.example/x.css'>)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<script src="//cdn.example/x.js"></script>)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<div style="background: url( https://example.com/b.png )">)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<use xlink:href="http://example.com/s.svg#a"/>)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<a href="file:///etc/passwd">)t"), "");
+}
 
 void MakeWorkspace(const fs::path& ws, bool with_transform, const std::string& status = "ok") {
   WriteText(ws / "report.json", R"({"stages": {"ingest": {"seconds": 1.5, "images": 30, "skipped": 2},
@@ -96,7 +121,7 @@ TEST(RunReport, StagesScaleHistogramWarnings) {
                         "chair_seat", "table_top", "46.2", "74.3", "<svg", "0.0197"})
     EXPECT_TRUE(Contains(page, s)) << s;
   EXPECT_FALSE(Contains(page, "<script"));
-  EXPECT_FALSE(Contains(page, "http://") && !Contains(page, "http://www.w3.org/2000/svg"));
+  EXPECT_EQ(ExternalResource(page), "") << "the page must be self-contained";
 }
 
 TEST(RunReport, SaysWhenScaleIsMissingOrUndetermined) {
@@ -123,6 +148,7 @@ TEST(EvalReport, KeyFiguresFromEvalJson) {
                         "Distance histograms", "Heights of horizontal surfaces", "Per-stage timings", "<polyline"})
     EXPECT_TRUE(Contains(page, s)) << s;
   EXPECT_FALSE(Contains(page, "<script"));
+  EXPECT_EQ(ExternalResource(page), "") << "the page must be self-contained";
   WriteText(tmp / "bad.json", "{\"format\": \"something else\"}");
   EXPECT_NE(metricsfm::test::ErrorMessage([&] { WriteEvalReport(tmp / "bad.json", tmp / "bad.html"); }).find("not a metricsfm eval.json"),
             std::string::npos);

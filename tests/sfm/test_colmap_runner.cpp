@@ -1,8 +1,12 @@
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "metricsfm/error.hpp"
@@ -16,7 +20,54 @@ std::string ReadAll(const std::filesystem::path& p) {
   std::ifstream in(p);
   return {std::istreambuf_iterator<char>(in), {}};
 }
+
+// Sets an environment variable (nullptr: unsets it) for a scope.
+class EnvOverride {
+ public:
+  EnvOverride(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    if (value) setenv(name, value, 1);
+    else unsetenv(name);
+  }
+  ~EnvOverride() {
+    if (old_) setenv(name_.c_str(), old_->c_str(), 1);
+    else unsetenv(name_.c_str());
+  }
+
+ private:
+  std::string name_;
+  std::optional<std::string> old_;
+};
+
+void NeedsColmap(bool& reached) {
+  METRICSFM_REQUIRE_COLMAP();
+  reached = true;
+}
+
 }  // namespace
+
+// With colmap missing, a test that needs it is skipped on a developer's machine but fails under
+// CI=true, where a missing tool means the setup is broken.
+TEST(RequireColmap, SkipsWhereMissingButFailsUnderCi) {
+  const EnvOverride colmap("METRICSFM_COLMAP", "/nonexistent/colmap");
+  ASSERT_FALSE(test::ColmapAvailable());
+  for (const char* ci : {"true", "false", static_cast<const char*>(nullptr)}) {
+    const EnvOverride env("CI", ci);
+    ::testing::TestPartResultArray results;
+    bool reached = false;
+    {
+      const ::testing::ScopedFakeTestPartResultReporter reporter(
+          ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &results);
+      NeedsColmap(reached);
+    }
+    const bool in_ci = ci && std::string(ci) == "true";
+    EXPECT_FALSE(reached) << (ci ? ci : "CI unset");
+    ASSERT_EQ(results.size(), 1) << (ci ? ci : "CI unset");
+    const auto& r = results.GetTestPartResult(0);
+    EXPECT_EQ(r.type(), in_ci ? ::testing::TestPartResult::kFatalFailure : ::testing::TestPartResult::kSkip);
+    EXPECT_NE(std::string(r.message()).find("colmap not installed"), std::string::npos) << r.message();
+  }
+}
 
 TEST(ColmapBanner, ParsesVersionAndCuda) {
   const auto a = ParseColmapBanner(

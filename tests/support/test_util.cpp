@@ -1,6 +1,8 @@
 #include "support/test_util.hpp"
 
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -16,6 +18,11 @@ bool ColmapAvailable() {
   } catch (const Error&) {
     return false;
   }
+}
+
+bool RunningInCi() {
+  const char* ci = std::getenv("CI");
+  return ci && std::string(ci) == "true";
 }
 
 void PrepareStrechaImages(const std::filesystem::path& src, const std::filesystem::path& dst, int n, int width) {

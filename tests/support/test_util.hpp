@@ -63,11 +63,19 @@ inline std::filesystem::path SharedData(const std::string& name) {
 // True when a colmap binary is on PATH (or METRICSFM_COLMAP).
 bool ColmapAvailable();
 
+// True when the environment variable CI is "true" (as CI services set it): there a missing tool is
+// a broken setup, not a reason to skip.
+bool RunningInCi();
+
 // The first n Strecha images (0000.jpg, ...) of `src` resized to `width` pixels, as PNG in `dst`:
 // the real photos at a size a test can reconstruct in seconds.
 void PrepareStrechaImages(const std::filesystem::path& src, const std::filesystem::path& dst, int n, int width);
 
-#define METRICSFM_REQUIRE_COLMAP() \
-  if (!::metricsfm::test::ColmapAvailable()) GTEST_SKIP() << "colmap not installed: run tools/setup.sh"
+// Tests that run colmap: skipped with a message where it is missing, failed under CI=true.
+#define METRICSFM_REQUIRE_COLMAP()                                                                   \
+  if (!::metricsfm::test::ColmapAvailable()) {                                                       \
+    if (::metricsfm::test::RunningInCi()) FAIL() << "colmap not installed, and CI=true: run tools/setup.sh"; \
+    GTEST_SKIP() << "colmap not installed: run tools/setup.sh (under CI=true this test fails)";    \
+  }
 
 }  // namespace metricsfm::test
