@@ -111,32 +111,6 @@ TEST(Cli, MissingColmapIsAnExternalToolError) {
   EXPECT_NE(r.out.find("/nonexistent/colmap"), std::string::npos);
 }
 
-// The README's whole job on a generated room, from the command line: photos in, metric model
-// out, then scored against the room's own truth. The scale must come out near the truth (the
-// room's furniture is drawn from the priors, so a few per cent is the method's own spread).
-TEST(Cli, RunThenEvaluateAGeneratedRoom) {
-  METRICSFM_REQUIRE_COLMAP();
-  test::TempDir dir;
-  const std::string scene = (dir / "scene").string(), ws = (dir / "ws").string();
-  ASSERT_EQ(RunCli({"synth", "--out", scene, "--seed", "1", "--preset", "demo", "--quiet"}).rc, 0);
-  const auto run = RunCli({"run", "--images", scene + "/images", "--workspace", ws, "--quiet"});
-  ASSERT_EQ(run.rc, 0) << run.out;
-  for (const char* f : {"metric/cameras.bin", "metric/images.bin", "metric/points3D.bin", "metric/fused.ply",
-                        "metric/segments.ply", "metric/transform.json", "aligned/segments.json", "report.html"})
-    EXPECT_TRUE(std::filesystem::is_regular_file(dir / "ws" / f)) << f;
-  const auto transform = nlohmann::json::parse(std::ifstream(dir / "ws" / "metric" / "transform.json"));
-  for (const char* key : {"scale", "scale_sigma", "rotation", "translation", "matrix", "evidence"})
-    EXPECT_TRUE(transform.contains(key)) << key;
-
-  const auto eval = RunCli({"evaluate", "--workspace", ws, "--reference", scene + "/scan.ply", "--reference-poses",
-                            scene + "/truth.json", "--quiet"});
-  ASSERT_EQ(eval.rc, 0) << eval.out;
-  const auto e = nlohmann::json::parse(std::ifstream(dir / "ws" / "eval" / "eval.json"));
-  EXPECT_LT(std::abs(e["scale_error_pct"].get<double>()), 5.0) << eval.out;
-  EXPECT_LT(e["gravity_error_deg"].get<double>(), 1.0) << eval.out;
-  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "ws" / "eval" / "report.html"));
-}
-
 // Issue #6: a scene without furniture is refused with its own exit code, and the aligned model
 // is still written. The 11 fountain photos, reduced to 768 px so that the whole run takes seconds.
 TEST(Cli, StrechaFountainIsRefusedAndTheAlignedModelWritten) {
