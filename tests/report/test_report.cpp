@@ -7,16 +7,21 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <regex>
 
 #include "metricsfm/eval.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/progress.hpp"
 #include "metricsfm/pipeline/scale_stage.hpp"
 #include "metricsfm/report.hpp"
-#include "../test_util.hpp"
+#include "support/box_room.hpp"
+#include "support/chromium.hpp"
+#include "support/test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace metricsfm;
+using metricsfm::test::Chromium;
+using metricsfm::test::RenderInChromium;
 using metricsfm::test::TempDir;
 
 namespace {
@@ -27,6 +32,30 @@ void WriteText(const fs::path& p, const std::string& s) {
 }
 
 bool Contains(const std::string& page, const std::string& what) { return page.find(what) != std::string::npos; }
+
+// The first reference that would load something from outside the page (src=, href= or url( with a
+// scheme other than data:, or a protocol-relative //host), or "" when there is none. Namespace
+// declarations (xmlns="http://www.w3.org/2000/svg") name a namespace and load nothing.
+std::string ExternalResource(const std::string& page) {
+  static const std::regex ref(R"re((?:\b(?:src|href)\s*=\s*["']?|url\(\s*["']?)\s*(//|[A-Za-z][A-Za-z0-9+.-]*:)[^"'\s)>]*)re",
+                              std::regex::icase);
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), ref); it != std::sregex_iterator(); ++it) {
+    const std::string scheme = (*it)[1].str();
+    if (scheme != "data:" && scheme != "DATA:") return it->str();
+  }
+  return "";
+}
+
+TEST(ExternalResourceCheck, FindsLoadsAndAllowsNamespaces) {
+  EXPECT_EQ(ExternalResource(R"t(<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink">)t"), "");
+  EXPECT_EQ(ExternalResource(R"t(<img src="data:image/png;base64,AAAA"> <a href="#top">)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<img src="https://example.com/a.png">)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<link rel="stylesheet" href='http://cdn.example/x.css'>)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<script src="//cdn.example/x.js"></script>)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<div style="background: url( https://example.com/b.png )">)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<use xlink:href="http://example.com/s.svg#a"/>)t"), "");
+  EXPECT_NE(ExternalResource(R"t(<a href="file:///etc/passwd">)t"), "");
+}
 
 void MakeWorkspace(const fs::path& ws, bool with_transform, const std::string& status = "ok") {
   WriteText(ws / "report.json", R"({"stages": {"ingest": {"seconds": 1.5, "images": 30, "skipped": 2},
@@ -45,44 +74,11 @@ void MakeWorkspace(const fs::path& ws, bool with_transform, const std::string& s
 
 // A closed box room, 5 x 4 x 2.6 m, sampled every 5 cm.
 PointCloud BoxRoom() {
-  PointCloud c;
-  const Eigen::Vector3f size(5, 4, 2.6f);
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side) {
-      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-      for (float u = 0; u <= size[a]; u += 0.05f)
-        for (float v = 0; v <= size[b]; v += 0.05f) {
-          Eigen::Vector3f p;
-          p[axis] = side ? size[axis] : 0.0f;
-          p[a] = u;
-          p[b] = v;
-          c.positions.push_back(p);
-        }
-    }
+  PointCloud c = test::BoxRoomScan(Eigen::Vector3f(5, 4, 2.6f), 0.05f);
   // A table top at 0.74 m, so that the height histogram has a furniture peak.
   for (float u = 1; u <= 2.2f; u += 0.03f)
     for (float v = 1; v <= 1.8f; v += 0.03f) c.positions.emplace_back(u, v, 0.74f);
   return c;
-}
-
-std::string Chromium() {
-  for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser"})
-    if (fs::exists(p)) return p;
-  return "";
-}
-
-// Screenshot and DOM of a page through headless Chromium; false when it fails to run.
-bool RenderInChromium(const fs::path& page, const fs::path& png, std::string& dom) {
-  const std::string chrome = Chromium();
-  const fs::path profile = png.parent_path() / "chromium-profile";
-  const std::string common = "timeout 90 " + chrome + " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run " +
-                             "--user-data-dir=" + profile.string() + " --window-size=1000,1600 ";
-  const fs::path dom_file = png.parent_path() / (png.stem().string() + ".dom.html");
-  const std::string url = "file://" + fs::absolute(page).string();
-  if (std::system((common + "--screenshot=" + png.string() + " '" + url + "' >/dev/null 2>&1").c_str()) != 0) return false;
-  if (std::system((common + "--dump-dom '" + url + "' > " + dom_file.string() + " 2>/dev/null").c_str()) != 0) return false;
-  dom = ReadFileToString(dom_file);
-  return fs::exists(png);
 }
 
 void ExpectNotBlank(const fs::path& png) {
@@ -129,7 +125,7 @@ TEST(RunReport, StagesScaleHistogramWarnings) {
                         "chair_seat", "table_top", "46.2", "74.3", "<svg", "0.0197"})
     EXPECT_TRUE(Contains(page, s)) << s;
   EXPECT_FALSE(Contains(page, "<script"));
-  EXPECT_FALSE(Contains(page, "http://") && !Contains(page, "http://www.w3.org/2000/svg"));
+  EXPECT_EQ(ExternalResource(page), "") << "the page must be self-contained";
 }
 
 TEST(RunReport, SaysWhenScaleIsMissingOrUndetermined) {
@@ -155,6 +151,7 @@ TEST(EvalReport, KeyFiguresFromEvalJson) {
                         "Distance histograms", "Heights of horizontal surfaces", "Per-stage timings", "<polyline"})
     EXPECT_TRUE(Contains(page, s)) << s;
   EXPECT_FALSE(Contains(page, "<script"));
+  EXPECT_EQ(ExternalResource(page), "") << "the page must be self-contained";
   WriteText(tmp / "bad.json", "{\"format\": \"something else\"}");
   EXPECT_NE(metricsfm::test::ErrorMessage([&] { WriteEvalReport(tmp / "bad.json", tmp / "bad.html"); }).find("not a metricsfm eval.json"),
             std::string::npos);

@@ -4,11 +4,11 @@
 
 #include <regex>
 
-#include "../test_util.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/pipeline/colmap_runner.hpp"
 #include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
+#include "support/test_util.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;

@@ -12,7 +12,6 @@
 #include <map>
 #include <string>
 
-#include "dense_eval.hpp"
 #include "metricsfm/dense.hpp"
 #include "metricsfm/pipeline/dense_stage.hpp"
 #include "metricsfm/error.hpp"
@@ -20,6 +19,7 @@
 #include "metricsfm/progress.hpp"
 #include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
+#include "support/dense_score.hpp"
 
 using namespace metricsfm;
 namespace fs = std::filesystem;
