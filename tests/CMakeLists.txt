@@ -3,6 +3,12 @@ include(GoogleTest)
 # One support library for every test (and the benchmarks under bench/ that score synthetic rooms).
 add_subdirectory(support)
 
+# The house against its plan: includes follow the declared dependencies (docs/design.md).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Architecture.IncludesFollowDeclaredDependencies
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/check_architecture.py ${PROJECT_SOURCE_DIR})
+add_test(NAME Architecture.CheckReportsPlantedViolations COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_architecture_selftest.sh)
+
 # metricsfm_add_test(NAME SOURCES... [DEPS ...] [PROPERTIES ...]): PROPERTIES go to every test found in it.
 function(metricsfm_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})

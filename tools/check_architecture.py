@@ -140,6 +140,8 @@ def check_file(path, lib, libs, allowed_third_party, public):
 
 
 def check_tests():
+    """A test includes our public headers, tests/support's ("support/..."), its own folder's files and
+    (white-box unit tests) the private headers of the stage it mirrors, src/<stage>/; nothing else."""
     tests = os.path.join(ROOT, "tests")
     for dirpath, _, files in os.walk(tests):
         stage = os.path.relpath(dirpath, tests).split(os.sep)[0]
@@ -148,11 +150,14 @@ def check_tests():
                 continue
             path = os.path.join(dirpath, f)
             for n, kind, name in includes(path):
+                if kind != '"' or name.startswith(("metricsfm/", "support/")):
+                    continue
                 where = f"{os.path.relpath(path, ROOT)}:{n}: #include {kind}{name}"
-                if kind == '"' and name.startswith("../"):
-                    problems.append(f"{where}: tests share code through tests/support, not relative includes")
-                if kind == '"' and "src/" in name and not name.startswith(f"src/{stage}/"):
-                    problems.append(f"{where}: a test may include only its own stage's private headers")
+                own = os.path.exists(os.path.join(dirpath, name)) and not name.startswith("..")
+                mirrored = stage != "support" and "/" not in name and os.path.exists(os.path.join(ROOT, "src", stage, name))
+                if not (own or mirrored):
+                    problems.append(f"{where}: a test includes public headers, tests/support and its own stage's "
+                                    "private headers only")
 
 
 def main():

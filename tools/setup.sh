@@ -14,6 +14,7 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libexiv2-dev libtbb-dev
   clang
   chromium
+  python3
 )
 
 missing=()

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -147,6 +148,26 @@ RenderedImage RenderView(const SynthScene& scene, const SynthConfig& config, std
 
 // Points on the exposed surfaces of the scene at `spacing` metres (the laser-scan stand-in).
 PointCloud SampleScan(const SynthScene& scene, double spacing);
+
+// Ray casting into the scene with the renderer's own tracer: the exact depth and normal of the
+// surface a ray meets, for scoring depth maps and visibility against the truth.
+struct SceneRayHit {
+  double t = 0;  // along the ray: origin + t * dir
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+};
+class SceneRays {
+ public:
+  explicit SceneRays(const SynthScene& scene);  // `scene` must outlive this
+  ~SceneRays();
+  SceneRays(const SceneRays&) = delete;
+  SceneRays& operator=(const SceneRays&) = delete;
+  // The nearest surface along origin + t * dir (dir need not be unit length).
+  bool Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, SceneRayHit& hit) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Everything to `out`: images/, truth.json, scan.ply, video.mp4 (video path). Atomic per file.
 void WriteSynthDataset(const SynthConfig& config, const std::filesystem::path& out);

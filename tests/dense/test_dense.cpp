@@ -16,7 +16,6 @@
 #include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
 #include "support/dense_score.hpp"
-#include "support/scene_rays.hpp"
 #include "support/test_util.hpp"
 #include "support/truth_model.hpp"
 
@@ -39,13 +38,13 @@ DenseMap Ramp(int w, int h, int c) {
 Reconstruction TruthModelWithPoints(const SynthScene& scene) {
   Reconstruction model = test::TruthModel(scene, ".jpg");  // as WriteSynthDataset names the files (JPEG quality > 0)
   const Camera& cam = model.cameras.at(1);
-  const test::SceneRays rays(scene);
+  const SceneRays rays(scene);
   std::uint64_t next_id = 1;
   for (const auto& pose : scene.poses) {
     for (int gy = 1; gy < 8; ++gy)
       for (int gx = 1; gx < 10; ++gx) {
         const Eigen::Vector2d px(cam.width * gx / 10.0, cam.height * gy / 8.0);
-        test::RayHit hit;
+        SceneRayHit hit;
         if (!rays.Cast(pose.center, pose.R_cam_to_world * cam.Unproject(px), hit)) continue;
         const Eigen::Vector3d X = pose.center + hit.t * (pose.R_cam_to_world * cam.Unproject(px));
         Point3D pt;
@@ -55,7 +54,7 @@ Reconstruction TruthModelWithPoints(const SynthScene& scene) {
           const Eigen::Vector3d Xc = im.RotationWorldToCamera() * X + im.tvec;
           const auto p = cam.Project(Xc);
           if (!p || p->x() < 0 || p->y() < 0 || p->x() >= double(cam.width) || p->y() >= double(cam.height)) continue;
-          test::RayHit h2;
+          SceneRayHit h2;
           const Eigen::Vector3d C = im.ProjectionCenter();
           if (!rays.Cast(C, X - C, h2) || std::abs(h2.t - 1.0) > 1e-3) continue;  // occluded
           pt.track.push_back({id, std::uint32_t(im.points2D.size())});
@@ -128,7 +127,7 @@ TEST(DenseFusion, ExactSyntheticDepthsFuseOntoTheSurface) {
               "--output_path", layout.root.string(), "--output_type", "COLMAP"});
 
   const Reconstruction und = ReadModel(layout.sparse());
-  const test::SceneRays rays(scene);
+  const SceneRays rays(scene);
   for (const auto& [id, im] : und.images) {
     const Camera& cam = und.cameras.at(im.camera_id);
     const int w = int(cam.width) / 2, h = int(cam.height) / 2;
@@ -140,7 +139,7 @@ TEST(DenseFusion, ExactSyntheticDepthsFuseOntoTheSurface) {
       for (int c = 0; c < w; ++c) {
         // Map pixel (c, r) is image point (c / sx, r / sy), as stereo_fusion scales K.
         const Eigen::Vector3d ray = cam.Unproject({c / sx, r / sy});  // z = 1: t is the depth
-        test::RayHit hit;
+        SceneRayHit hit;
         if (!rays.Cast(C, R.transpose() * ray, hit)) continue;
         depth.at(r, c) = float(hit.t);
         Eigen::Vector3d n = R * hit.normal;

@@ -7,7 +7,6 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "support/scene_rays.hpp"
 #include "support/similarity_fit.hpp"
 
 namespace fs = std::filesystem;
@@ -150,7 +149,7 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
       const Eigen::Vector3d pc = pose.R_cam_to_world.transpose() * dir;
       const auto px = cam.Project(pc);
       if (!px || px->x() < 0 || px->y() < 0 || px->x() >= double(cam.width) || px->y() >= double(cam.height)) continue;
-      RayHit hit;
+      SceneRayHit hit;
       if (!rays.Cast(pose.center, dir, hit)) continue;
       if (std::abs(hit.t - 1.0) * dir.norm() < 0.02 && ++views >= min_views) break;
     }

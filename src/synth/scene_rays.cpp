@@ -1,8 +1,7 @@
-#include "support/scene_rays.hpp"
+#include "metricsfm/synth.hpp"
+#include "tracer.hpp"
 
-#include "synth/tracer.hpp"
-
-namespace metricsfm::test {
+namespace metricsfm {
 
 struct SceneRays::Impl {
   explicit Impl(const SynthScene& scene) : tracer(scene) {}
@@ -12,7 +11,7 @@ struct SceneRays::Impl {
 SceneRays::SceneRays(const SynthScene& scene) : impl_(std::make_unique<Impl>(scene)) {}
 SceneRays::~SceneRays() = default;
 
-bool SceneRays::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, RayHit& hit) const {
+bool SceneRays::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, SceneRayHit& hit) const {
   synth::Hit h;
   if (!impl_->tracer.Trace(origin, dir, h)) return false;
   hit.t = h.t;
@@ -20,4 +19,4 @@ bool SceneRays::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, 
   return true;
 }
 
-}  // namespace metricsfm::test
+}  // namespace metricsfm
