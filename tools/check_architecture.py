@@ -106,6 +106,9 @@ def third_party_of(name):
     return None
 
 
+USED_THIRD_PARTY = {}  # library -> third-party names its sources include
+
+
 def check_file(path, lib, libs, allowed_third_party, public):
     rel = os.path.relpath(path, ROOT)
     own_deps = libs[lib][1] | {lib} if lib in libs else {lib}
@@ -133,6 +136,8 @@ def check_file(path, lib, libs, allowed_third_party, public):
             if "/" in name and not name.startswith(POSIX):
                 problems.append(f"{where}: unknown third-party header (add it to THIRD_PARTY)")
             continue
+        if not public:
+            USED_THIRD_PARTY.setdefault(lib, set()).add(tp)
         if public and tp != "Eigen":
             problems.append(f"{where}: public headers carry no third-party types but Eigen's")
         elif not public and tp not in allowed_third_party:
@@ -198,6 +203,10 @@ def main():
                 continue
             internal = "internal" in os.path.relpath(path, ROOT).split(os.sep)
             check_file(path, owner, libs, third_party.get(owner, set()), not internal)
+    for lib, _, _, allowed in table:
+        unused = allowed - USED_THIRD_PARTY.get(lib, set()) - {"Eigen"}
+        if unused:
+            problems.append(f"docs/design.md: {lib} is allowed {sorted(unused)} but includes none of it (keep the table exact)")
     check_tests()
     for p in problems:
         print(p)

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "metricsfm/geometry/registration.hpp"
 #include "metricsfm/options.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/similarity.hpp"
@@ -205,30 +206,14 @@ std::vector<float> NearestDistances(const std::vector<Eigen::Vector3f>& queries,
                                     const std::vector<Eigen::Vector3f>& target, int threads = 0);
 DistanceStats Summarize(std::vector<float> distances);
 
-struct IcpOptions {
-  std::vector<double> radii_m;  // correspondence radii, coarse to fine
-  int iterations_per_radius = 15;
-  bool estimate_scale = false;  // 7 DoF: also a scale about the model's centroid
-  int threads = 0;
-};
-struct IcpResult {
-  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();  // model -> reference (scale in the 3x3 if estimated)
-  double scale = 1;
-  double rms = 0;  // point-to-plane residual of the inliers at the last radius
-  double inlier_fraction = 0;
-};
-// Point-to-plane ICP of `model` onto `reference` (which must have normals), from `initial`.
-IcpResult RefineIcp(const std::vector<Eigen::Vector3f>& model, const PointCloud& reference,
-                    const Eigen::Matrix4d& initial, const IcpOptions& options);
-
-// Voxel-grid downsampling (one centroid per occupied voxel) and normals by PCL (k nearest).
-PointCloud Downsample(const PointCloud& cloud, double voxel);
-void EstimateNormals(PointCloud& cloud, double radius, int threads = 0);
-
-// Rigid model -> reference by FPFH features and RANSAC on clouds downsampled at `voxel`.
-// Throws kBadInput when no consistent alignment is found.
-Eigen::Matrix4d AlignByFeatures(const PointCloud& model, const PointCloud& reference, double voxel,
-                                int threads = 0);
+// Registration (point-to-plane ICP, voxel downsampling, normals, FPFH + RANSAC) is the geometry
+// library's; evaluation uses it under these names.
+using geometry::AlignByFeatures;
+using geometry::Downsample;
+using geometry::EstimateNormals;
+using geometry::IcpOptions;
+using geometry::IcpResult;
+using geometry::RefineIcp;
 
 // ---------------------------------------------------------------------------------------------
 // Evaluate's three parts: loading, the evaluation of loaded data (no files read or written), and

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "metricsfm/options.hpp"
 #include "metricsfm/io/camera_models.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 
@@ -87,6 +88,8 @@ struct SynthConfig {
   int jpeg_quality = 92;           // 0 writes PNG
   double scan_spacing = 0.02;      // metres between scan.ply points
   int threads = 0;                 // 0 = all cores
+
+  void Check() const;              // kUsage naming the flag (--room-min, --k1, ...)
 };
 
 // Presets: "demo" (small, fast, for the README), "default", "video".

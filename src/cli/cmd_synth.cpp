@@ -21,7 +21,7 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
   cmd->add_option("--seed", o->seed, "Random seed (same seed, same bytes)")->capture_default_str();
   cmd->add_option("--preset", o->preset, "demo, default, video or collection")->capture_default_str();
   cmd->add_option("--path", o->path, "Capture: walk, collection or video")->check(CLI::IsMember({"walk", "collection", "video"}));
-  cmd->add_option("--images", o->images, "Number of images (frames for video)")->check(CLI::PositiveNumber);
+  auto* images = cmd->add_option("--images", o->images, "Number of images (frames for video), 1 to 100000");
   cmd->add_option("--width", o->width, "Image width in pixels")->check(CLI::Range(16, 8192));
   cmd->add_option("--height", o->height, "Image height in pixels")->check(CLI::Range(16, 8192));
   cmd->add_option("--fov", o->fov, "Horizontal field of view, degrees")->check(CLI::Range(20.0, 120.0));
@@ -35,12 +35,13 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
   cmd->add_option("--room-max", o->room_max, "Largest room width/depth, metres")->check(CLI::Range(2.0, 30.0));
   cmd->add_flag("--exact-heights", o->exact, "Every furniture class exactly at its mean height");
   cmd->add_flag("--no-distractors", o->no_distractors, "No shelves, cabinets, clutter or windows");
-  cmd->callback([o, &g] {
+  cmd->callback([o, images, &g] {
+    g.Check();
     SynthConfig c = SynthPreset(o->preset);
     c.seed = o->seed;
     c.threads = g.threads;
     if (!o->path.empty()) c.path = o->path == "walk" ? CapturePath::kWalk : o->path == "video" ? CapturePath::kVideo : CapturePath::kCollection;
-    if (o->images) c.num_images = o->images;
+    if (images->count() > 0) c.num_images = o->images;
     if (o->width) c.width = o->width;
     if (o->height) c.height = o->height;
     if (o->fov) c.hfov_deg = o->fov;
@@ -52,7 +53,10 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
     if (o->spacing) c.scan_spacing = o->spacing;
     if (o->room_min) c.min_width = o->room_min;
     if (o->room_max) c.max_width = o->room_max;
-    if (c.min_width > c.max_width) c.max_width = c.min_width;
+    // One end of the range given: the other follows it; both given: they must be in order (Check).
+    if (o->room_min && !o->room_max && c.min_width > c.max_width) c.max_width = c.min_width;
+    if (o->room_max && !o->room_min && c.min_width > c.max_width) c.min_width = c.max_width;
+    c.Check();
     if (o->exact) c.heights.CollapseToMeans();
     if (o->no_distractors) c.distractors = false;
     WriteSynthDataset(c, o->out);

@@ -45,30 +45,38 @@ fs::path SourceWorkspace(const SourceOptions& o, const fs::path& workspace) {
   return in.parent_path() / (in.filename().replace_extension().string() + "_metric");
 }
 
-SceneSource LoadSource(const SourceOptions& o, const Workspace& ws) {
-  SceneSource src;
+SourceFiles FindSource(const SourceOptions& o, const Workspace& ws) {
+  SourceFiles f;
   if (!o.cloud.empty()) {
-    src.cloud = ReadPointCloud(o.cloud);
-    src.name = o.cloud.string();
-    src.fingerprint = Fingerprint("cloud:" + fs::absolute(o.cloud).string() + "|" + FileFingerprint(o.cloud));
-    return src;
+    f.cloud = o.cloud;
+    f.fingerprint = Fingerprint("cloud:" + fs::absolute(o.cloud).string() + "|" + FileFingerprint(o.cloud));
+    return f;
   }
-  const fs::path model_dir = !o.model.empty() ? o.model : ws.sparse_model();
-  if (o.model.empty() && !HasModel(model_dir))
+  f.model = !o.model.empty() ? o.model : ws.sparse_model();
+  if (o.model.empty() && !HasModel(f.model))
     ThrowBadInput(ws.root().string(), "", "holds no sparse model (sparse/0): run 'metricsfm reconstruct' first, or give --model/--cloud");
-  src.model = ReadModel(model_dir);
-  src.images = ImagesOf(o, ws);
-  std::string fp = "model:" + ModelFingerprint(model_dir) + "|images:" + src.images.string();
-  const fs::path fused = ws.fused_cloud();
-  if (o.model.empty() && fs::is_regular_file(fused)) {
-    src.cloud = ReadPly(fused);
-    src.name = fused.string();
-    fp += "|dense:" + FileFingerprint(fused);
+  f.images = ImagesOf(o, ws);
+  std::string fp = "model:" + ModelFingerprint(f.model) + "|images:" + f.images.string();
+  if (o.model.empty() && fs::is_regular_file(ws.fused_cloud())) {
+    f.cloud = ws.fused_cloud();
+    fp += "|dense:" + FileFingerprint(f.cloud);
+  }
+  f.fingerprint = Fingerprint(fp);
+  return f;
+}
+
+SceneSource LoadSource(const SourceFiles& f) {
+  SceneSource src;
+  src.images = f.images;
+  src.fingerprint = f.fingerprint;
+  if (!f.model.empty()) src.model = ReadModel(f.model);
+  if (!f.cloud.empty()) {
+    src.cloud = ReadPointCloud(f.cloud);
+    src.name = f.cloud.string();
   } else {
     src.cloud = CloudFromModel(*src.model);
-    src.name = (model_dir / "points3D").string();
+    src.name = (f.model / "points3D").string();
   }
-  src.fingerprint = Fingerprint(fp);
   return src;
 }
 
@@ -86,19 +94,23 @@ AlignSummary RunAlign(const AlignStageOptions& opt, Workspace& ws) {
   SegmentOptions segment_options = opt.segment;
   align_options.threads = opt.threads;
   segment_options.threads = opt.threads;
-  const SceneSource src = LoadSource(opt.source, ws);
-  align_options.images = src.images;
+  const SourceFiles files = FindSource(opt.source, ws);
+  align_options.images = files.images;
   OptionList options;
   options.Append("align", align_options.ToList()).Append("segment", segment_options.ToList());
   AlignSummary summary;
-  summary.source = src.name;
-  summary.fingerprint = Fingerprint(src.fingerprint + "|" + options.Text());
+  summary.fingerprint = Fingerprint(files.fingerprint + "|" + options.Text());
   if (!opt.force && ws.StageDone("align", summary.fingerprint)) {
-    summary.scene = ReadAlignedScene(ws.aligned());
+    // The clouds are not read back: what resumes needs the alignment and the segments only.
+    summary.scene.alignment = ReadAlignmentJson(ws.aligned() / "alignment.json");
+    summary.scene.segmentation.segments = ReadSegmentsJson(ws.segments_json());
+    summary.source = (files.cloud.empty() ? files.model : files.cloud).string();
     summary.resumed = true;
     ws.RecordResumed("align");
   } else {
     ws.ClearStage("align");
+    const SceneSource src = LoadSource(files);
+    summary.source = src.name;
     summary.scene = AlignAndSegment(src.cloud, src.model ? &*src.model : nullptr, align_options, segment_options, src.name);
     WriteAlignedScene(ws.aligned(), summary.scene);
   }

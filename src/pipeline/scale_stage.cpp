@@ -73,11 +73,12 @@ ScaleSummary RunScale(const ScaleStageOptions& opt, Workspace& ws) {
   const std::string align_fp = ws.StageFingerprint("align");
   if (align_fp.empty())
     ThrowBadInput(ws.aligned().string(), "", "no current alignment: run 'metricsfm align' (or scale) on this workspace");
-  const SceneSource src = LoadSource(opt.source, ws);
+  const SourceFiles files = FindSource(opt.source, ws);
   const OptionList options = opt.metric.ToList();
-  const std::string fp = Fingerprint(align_fp + "|" + src.fingerprint + "|" + options.Text());
+  const std::string fp = Fingerprint(align_fp + "|" + files.fingerprint + "|" + options.Text());
   if (!opt.force && ws.StageDone("scale", fp) && fs::exists(ws.transform())) return Resumed(ws, clock);
   ws.ClearStage("scale");
+  const SceneSource src = LoadSource(files);
 
   const AlignedScene scene = ReadAlignedScene(ws.aligned());
   ScaleInputs in;

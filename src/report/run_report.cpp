@@ -28,18 +28,10 @@ double Get(const json& j, const char* key) {
   return j[key].get<double>();
 }
 
-}  // namespace
-
-std::string RenderRunReport(const RunReportInputs& in) {
+// Scale first: it is what the run is for.
+std::string ScaleSection(const json& tr) {
   using namespace report;
-  std::vector<std::string> problems;
-  const json rep = ParseOptional(in.report_json, "report.json", problems);
-  const json tr = ParseOptional(in.transform_json, "transform.json", problems);
-  const json seg = ParseOptional(in.segments_json, "segments.json", problems);
-  const json ev = ParseOptional(in.eval_json, "eval.json", problems);
-  std::string b = "<h1>metricsfm run report</h1><p>Workspace: <code>" + Escape(in.workspace) + "</code></p>";
-
-  // Scale first: it is what the run is for.
+  std::string b;
   b += "<h2>Metric scale</h2>";
   const std::string status = tr.is_object() ? tr.value("status", "") : "";
   const double scale = Get(tr, "scale");
@@ -67,7 +59,15 @@ std::string RenderRunReport(const RunReportInputs& in) {
     }
   }
 
-  // Height histogram of the horizontal segments, in metres when the scale is known.
+  return b;
+}
+
+// Height histogram of the horizontal segments, in metres when the scale is known.
+std::string HeightsSection(const json& seg, const json& tr) {
+  using namespace report;
+  std::string b;
+  const std::string status = tr.is_object() ? tr.value("status", "") : "";
+  const double scale = Get(tr, "scale");
   b += "<h2>Heights of horizontal surfaces</h2>";
   const bool metric = std::isfinite(scale) && scale > 0 && status != "undetermined";
   if (seg.is_object() && seg.contains("segments")) {
@@ -106,6 +106,12 @@ std::string RenderRunReport(const RunReportInputs& in) {
     b += "<p class='note'>No horizontal segments (WS/aligned/segments.json is absent).</p>";
   }
 
+  return b;
+}
+
+std::string StagesSection(const json& rep) {
+  using namespace report;
+  std::string b;
   b += "<h2>Stages</h2>";
   if (rep.is_object() && rep.contains("stages") && rep["stages"].is_object() && !rep["stages"].empty()) {
     std::vector<std::string> labels;
@@ -127,12 +133,12 @@ std::string RenderRunReport(const RunReportInputs& in) {
     b += "<p class='note'>No stages recorded (WS/report.json is absent).</p>";
   }
 
-  if (ev.is_object()) {
-    b += "<h2>Evaluation</h2><p>Scale error " + Num(Get(ev, "scale_error_pct"), "%+.2f") + " %, gravity error " + Num(Get(ev, "gravity_error_deg"), "%.2f") +
-         " deg (details: <a href='eval/report.html'>eval/report.html</a>).</p>";
-  }
+  return b;
+}
 
-  std::vector<std::string> warnings = problems;
+std::string WarningsSection(const json& rep, std::vector<std::string> warnings) {
+  using namespace report;
+  std::string b;
   if (rep.is_object() && rep.contains("warnings"))
     for (const auto& w : rep["warnings"])
       if (w.is_string()) warnings.push_back(w.get<std::string>());
@@ -144,6 +150,26 @@ std::string RenderRunReport(const RunReportInputs& in) {
     for (const auto& w : warnings) b += "<li>" + Escape(w) + "</li>";
     b += "</ul>";
   }
+  return b;
+}
+
+}  // namespace
+
+std::string RenderRunReport(const RunReportInputs& in) {
+  using namespace report;
+  std::vector<std::string> problems;
+  const json rep = ParseOptional(in.report_json, "report.json", problems);
+  const json tr = ParseOptional(in.transform_json, "transform.json", problems);
+  const json seg = ParseOptional(in.segments_json, "segments.json", problems);
+  const json ev = ParseOptional(in.eval_json, "eval.json", problems);
+  std::string b = "<h1>metricsfm run report</h1><p>Workspace: <code>" + Escape(in.workspace) + "</code></p>";
+  b += ScaleSection(tr) + HeightsSection(seg, tr) + StagesSection(rep);
+  if (ev.is_object()) {
+    b += "<h2>Evaluation</h2><p>Scale error " + Num(Get(ev, "scale_error_pct"), "%+.2f") + " %, gravity error " + Num(Get(ev, "gravity_error_deg"), "%.2f") +
+         " deg (details: <a href='eval/report.html'>eval/report.html</a>).</p>";
+  }
+
+  b += WarningsSection(rep, problems);
   return Page("metricsfm run report", b);
 }
 

@@ -42,6 +42,30 @@ void FurnitureHeights::CollapseToMeans() {
     p->sd = 0;
 }
 
+void SynthConfig::Check() const {
+  CheckRange("--room-min", min_width, 2.0, 30.0);
+  CheckRange("--room-max", max_width, 2.0, 30.0);
+  if (min_width > max_width) CheckLess("--room-min", min_width, "--room-max", max_width);
+  CheckRange("SynthConfig.min_ceiling", min_ceiling, 2.0, 10.0);
+  CheckRange("SynthConfig.max_ceiling", max_ceiling, min_ceiling, 10.0);
+  CheckRange("--images", num_images, 1, 100000);
+  CheckRange("--width", width, 16, 8192);
+  CheckRange("--height", height, 16, 8192);
+  CheckRange("--fov", hfov_deg, 20.0, 120.0);
+  CheckRange("--k1", k1, -1.0, 1.0);
+  CheckRange("SynthConfig.min_camera_height", min_camera_height, 0.1, 5.0);
+  CheckRange("SynthConfig.max_camera_height", max_camera_height, min_camera_height, 5.0);
+  CheckRange("SynthConfig.max_pitch_deg", max_pitch_deg, min_pitch_deg, 89.0);
+  CheckRange("--noise", noise_sigma, 0.0, 50.0);
+  CheckRange("--jpeg-quality", jpeg_quality, 0, 100);
+  CheckRange("--motion-blur", motion_blur_samples, 1, 16);
+  CheckRange("--supersample", supersample, 1, 4);
+  CheckRange("--scan-spacing", scan_spacing, 0.005, 1.0);
+  CheckPositive("SynthConfig.video_fps", video_fps);
+  CheckPositive("SynthConfig.video_speed", video_speed);
+  CheckThreads("--threads", threads);
+}
+
 SynthConfig SynthPreset(const std::string& name) {
   SynthConfig c;
   if (name == "default") return c;

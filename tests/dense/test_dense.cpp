@@ -228,7 +228,7 @@ TEST(Dense, CpuStereoOnAReconstructedRoomMeetsTheAccuracyTargets) {
   // Options that leave no depth at all: fusion yields nothing, a clear error, the earlier
   // result stays.
   DenseOptions none = opt;
-  none.mvs.max_cost = -1;
+  none.mvs.min_texture = 1.0;  // no window of grey levels in 0..1 varies that much
   const std::string msg = test::ErrorMessage([&] { RunDense(none, ws); }, ErrorKind::kReconstructionFailed);
   EXPECT_NE(msg.find("no points"), std::string::npos) << msg;
   EXPECT_EQ(ReadPly(layout.fused()).size(), s.fused_points);

@@ -99,7 +99,7 @@ TEST_F(Metric, WritesTheMetricModel) {
     for (const char* k : {"segment", "class", "height_model", "height_m", "prior_mean_m", "prior_sigma_m", "weight"})
       EXPECT_TRUE(e.contains(k)) << k;
   // The metric model: z up, floor at 0, metres: camera heights as in the truth.
-  const Reconstruction metric = ReadModel(dir.path());
+  const Reconstruction metric = ReadModel(dir / "metric");
   const Reconstruction truth = test::TruthModel(c.scene);
   ASSERT_EQ(metric.images.size(), truth.images.size());
   for (const auto& [id, im] : truth.images)

@@ -29,15 +29,24 @@ struct SourceOptions {
 // (DIR_metric for --model DIR, NAME_metric for --cloud NAME.ply).
 std::filesystem::path SourceWorkspace(const SourceOptions& source, const std::filesystem::path& workspace);
 
+// The files a source reads, and their digest (what the align and scale stages resume on).
+struct SourceFiles {
+  std::filesystem::path model;    // a COLMAP model folder, or "" (a bare cloud)
+  std::filesystem::path cloud;    // the cloud, or "" (the model's points)
+  std::filesystem::path images;   // the model's images, when known and image_lines
+  std::string fingerprint;        // digest of the files' bytes and the image folder
+};
+// Throws kBadInput naming what is missing.
+SourceFiles FindSource(const SourceOptions& source, const Workspace& ws);
+
 struct SceneSource {
   PointCloud cloud;
   std::optional<Reconstruction> model;
   std::string name;               // for messages
-  std::filesystem::path images;   // the model's images, when known and image_lines
-  std::string fingerprint;        // digest of the files read and the image folder
+  std::filesystem::path images;
+  std::string fingerprint;
 };
-// Throws kBadInput naming what is missing.
-SceneSource LoadSource(const SourceOptions& source, const Workspace& ws);
+SceneSource LoadSource(const SourceFiles& files);
 
 struct AlignStageOptions {
   SourceOptions source;
@@ -50,7 +59,7 @@ struct AlignStageOptions {
 };
 
 struct AlignSummary {
-  AlignedScene scene;
+  AlignedScene scene;             // resumed: the alignment and the segments only (no clouds)
   std::string source;             // the cloud's name
   std::string fingerprint;        // the stage's: the source's and the options'
   std::size_t horizontal_segments = 0;
