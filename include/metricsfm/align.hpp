@@ -1,4 +1,4 @@
-// Gravity and floor alignment (issue #5): which way is up and where the floor is, in the
+// Gravity and floor alignment: which way is up and where the floor is, in the
 // model's own (arbitrary) units. The aligned frame is right-handed, z up, floor at z = 0:
 //   p_aligned = rotation * p_input + (0, 0, -floor_offset)
 #pragma once
@@ -22,7 +22,6 @@ struct Alignment {
   double floor_share = 0.0;            // share of the cloud's voxels on the floor's level (found: >= 2 %)
   std::string up_source;               // "cameras+planes", "planes", ...
   std::size_t points = 0;              // finite input points used
-  // Added for issue #5:
   std::size_t nonfinite_points = 0;    // input points skipped for NaN/infinite coordinates
   double camera_plane_angle_deg = -1;  // angle between the cameras' up and the planes' up (-1: no cameras)
   double min_camera_height = 0, max_camera_height = 0, mean_camera_height = 0;  // aligned frame; 0 without cameras
@@ -94,7 +93,7 @@ VerticalLines UpFromVerticalLines(const Reconstruction& model, const std::filesy
 
 struct AlignOptions {
   int threads = 0;  // 0: all cores
-  // Added for issue #5 (all scale-free):
+  // Every length below is a multiple of the cloud's own point spacing (scale-free).
   int k_neighbors = 20;
   double voxel_factor = 4.0;        // coarser than segmentation: the alignment needs the big planes only
   double smoothness_deg = 5.0;

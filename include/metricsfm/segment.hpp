@@ -1,5 +1,5 @@
-// Plane segmentation of an aligned cloud (issue #5): planar segments with their heights above
-// the floor, in model units. Shared with the scale estimator (issue #6).
+// Plane segmentation of an aligned cloud: planar segments with their heights above the floor, in
+// model units, which the scale estimator reads.
 #pragma once
 
 #include <Eigen/Core>
@@ -44,7 +44,7 @@ struct SegmentOptions {
                                     // k-nearest-neighbour normals by a few degrees; layers are split afterwards)
   double curvature = 0.1;           // region growing: max curvature of a seed
   int threads = 0;                  // 0: all cores
-  // Added for issue #5 (all scale-free):
+  // Every length below is a multiple of the cloud's own point spacing (scale-free).
   double voxel_factor = 2.5;        // voxel edge = voxel_factor * the cloud's median point spacing (thin slabs such as
                                     // table tops need voxels thicker than the slab for clean normals)
   int min_segment_voxels = 30;      // smaller regions stay unlabelled

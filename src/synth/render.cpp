@@ -8,6 +8,7 @@
 
 #include "random.hpp"
 #include "textures.hpp"
+#include "metricsfm/threads.hpp"
 #include "tracer.hpp"
 
 namespace metricsfm {
@@ -80,7 +81,7 @@ RenderedImage RenderView(const SynthScene& scene, const SynthConfig& cfg, std::s
   img.height = H;
   img.bgr.assign(static_cast<std::size_t>(W) * H * 3, 0);
 
-  const int threads = cfg.threads > 0 ? cfg.threads : std::max(1u, std::thread::hardware_concurrency());
+  const int threads = EffectiveThreads(cfg.threads);
   auto render_rows = [&](int worker) {
     for (int y = worker; y < H; y += threads) {
       for (int x = 0; x < W; ++x) {
