@@ -15,6 +15,7 @@ enum class ErrorKind {
   kReconstructionFailed = 4, // SfM or MVS could not produce a model from the input
   kScaleUndetermined = 5,    // the evidence cannot fix the metric scale
   kExternalTool = 7,         // a required program (colmap) is missing or failed
+  kBusy = 8,                 // another metricsfm command is writing the same workspace
   kInterrupted = 130,        // Ctrl-C (128 + SIGINT, as shells report it)
 };
 

@@ -82,6 +82,10 @@ void AddEvaluate(CLI::App& app, GlobalOptions& g) {
     if (!e.reference.empty() && !fs::exists(e.reference)) ThrowBadInput(e.reference.string(), "", "no such reference file");
     if (!e.reference_poses.empty() && !fs::exists(e.reference_poses))
       ThrowBadInput(e.reference_poses.string(), "", "no such reference poses file or folder");
+    // Scoring into the workspace writes it (WS/eval, report.json): hold its lease; with --out
+    // elsewhere it is only read.
+    std::optional<WorkspaceLease> lease;
+    if (!g.workspace.empty() && e.out.empty()) lease.emplace(g.workspace);
     std::optional<Workspace> ws;
     if (!g.workspace.empty()) ws.emplace(g.workspace);
     const EvalResult r = RunEvaluate(e, ws ? &*ws : nullptr);

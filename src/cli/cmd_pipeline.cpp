@@ -98,6 +98,7 @@ void AddRun(CLI::App& app, GlobalOptions& g) {
     rc->Resolve(g);
     sc->force = rc->sparse.force;
     sc->Resolve(g);
+    const WorkspaceLease lease(g.workspace);
     RunSparseAndDense(*rc, g);
     RunAlignAndScale(*sc, g, true);
   });
@@ -109,6 +110,7 @@ void AddReconstruct(CLI::App& app, GlobalOptions& g) {
   AddInputFlags(cmd, *rc);
   cmd->callback([rc, &g] {
     rc->Resolve(g);
+    const WorkspaceLease lease(g.workspace);
     RunSparseAndDense(*rc, g);
   });
 }

@@ -34,6 +34,7 @@ void PrintScale(const ScaleSummary& s, const Workspace& ws) {
 }  // namespace
 
 void ScaleCommand::Resolve(const GlobalOptions& g) {
+  WorkspaceRoot(g);  // the usage error first
   g.Check();
   if (!priors.empty() && !fs::is_regular_file(priors)) ThrowBadInput(priors, "", "no such priors file");
   scale.metric.priors = priors.empty() ? BundledPriors(region) : LoadPriors(priors, region);
@@ -45,11 +46,14 @@ void ScaleCommand::Resolve(const GlobalOptions& g) {
   scale.Check();
 }
 
-void RunAlignAndScale(ScaleCommand& c, const GlobalOptions& g, bool scale) {
-  if (c.scale.source.model.empty() && c.scale.source.cloud.empty() && g.workspace.empty())
+fs::path ScaleCommand::WorkspaceRoot(const GlobalOptions& g) const {
+  if (scale.source.model.empty() && scale.source.cloud.empty() && g.workspace.empty())
     throw Error(ErrorKind::kUsage, "give --workspace DIR, --model DIR or --cloud FILE");
-  c.Resolve(g);
-  Workspace ws(SourceWorkspace(c.scale.source, g.workspace));
+  return SourceWorkspace(scale.source, g.workspace);
+}
+
+void RunAlignAndScale(ScaleCommand& c, const GlobalOptions& g, bool scale) {
+  Workspace ws(c.WorkspaceRoot(g));
   PrintAlign(RunAlign(c.align, ws), ws);
   if (!scale) return;
   try {
@@ -90,7 +94,11 @@ void AddScale(CLI::App& app, GlobalOptions& g) {
   auto c = std::make_shared<ScaleCommand>();
   AddSourceFlags(cmd, *c);
   AddScaleFlags(cmd, *c);
-  cmd->callback([c, &g] { RunAlignAndScale(*c, g, true); });
+  cmd->callback([c, &g] {
+    c->Resolve(g);
+    const WorkspaceLease lease(c->WorkspaceRoot(g));
+    RunAlignAndScale(*c, g, true);
+  });
 }
 
 void AddAlign(CLI::App& app, GlobalOptions& g) {
@@ -99,7 +107,11 @@ void AddAlign(CLI::App& app, GlobalOptions& g) {
   auto c = std::make_shared<ScaleCommand>();
   AddSourceFlags(cmd, *c);
   AddAlignFlags(cmd, *c);
-  cmd->callback([c, &g] { RunAlignAndScale(*c, g, false); });
+  cmd->callback([c, &g] {
+    c->Resolve(g);
+    const WorkspaceLease lease(c->WorkspaceRoot(g));
+    RunAlignAndScale(*c, g, false);
+  });
 }
 
 }  // namespace metricsfm::cli

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "metricsfm/pipeline/scale_stage.hpp"
+#include "metricsfm/pipeline/workspace_lease.hpp"
 
 namespace metricsfm::cli {
 
@@ -30,10 +31,13 @@ struct ScaleCommand {
 
   // The options with the global ones and the priors table applied; checks them.
   void Resolve(const GlobalOptions& global);
+  // --workspace, else the folder beside --model or --cloud (kUsage when none is given).
+  std::filesystem::path WorkspaceRoot(const GlobalOptions& global) const;
 };
 void AddAlignFlags(CLI::App* cmd, ScaleCommand& command);   // --no-image-lines
 void AddScaleFlags(CLI::App* cmd, ScaleCommand& command);   // --no-image-lines, --region, --priors
 // align + segment -> WS/aligned, scale + refine -> WS/metric, WS/report.html; prints a summary.
+// Resolve first; the caller holds the workspace's lease.
 void RunAlignAndScale(ScaleCommand& command, const GlobalOptions& global, bool scale);
 
 void AddRun(CLI::App& app, GlobalOptions& global);

@@ -7,10 +7,12 @@
 #include "commands.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/progress.hpp"
+#include "metricsfm/temp_files.hpp"
 #include "metricsfm/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace metricsfm;
+  InstallInterruptCleanup();
   CLI::App app{"metricsfm: metric 3D models of indoor spaces from photos or video, scaled by furniture heights"};
   app.set_version_flag("--version", std::string("metricsfm ") + kVersion);
   app.require_subcommand(1);

@@ -10,6 +10,7 @@ const char* ErrorKindName(ErrorKind kind) {
     case ErrorKind::kReconstructionFailed: return "reconstruction failed";
     case ErrorKind::kScaleUndetermined: return "scale undetermined";
     case ErrorKind::kExternalTool: return "external tool failed";
+    case ErrorKind::kBusy: return "workspace busy";
     case ErrorKind::kInterrupted: return "interrupted";
   }
   return "error";

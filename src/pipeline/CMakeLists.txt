@@ -1,6 +1,6 @@
 # The workspace, its artifacts, the colmap runner and one controller per stage.
 metricsfm_add_stage(pipeline
-  SOURCES workspace.cpp ingest_list.cpp aligned_artifacts.cpp transform_artifact.cpp colmap_runner.cpp evaluate_stage.cpp
+  SOURCES workspace.cpp workspace_lease.cpp ingest_list.cpp aligned_artifacts.cpp transform_artifact.cpp colmap_runner.cpp evaluate_stage.cpp
           sparse_stage.cpp sparse_mapping.cpp dense_stage.cpp align_stage.cpp scale_stage.cpp report_stage.cpp
   DEPS metricsfm_geometry metricsfm_ingest metricsfm_features metricsfm_sfm metricsfm_dense metricsfm_align metricsfm_segment
        metricsfm_scale metricsfm_refine metricsfm_eval metricsfm_report metricsfm_io metricsfm_common

@@ -4,6 +4,7 @@
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/database.hpp"
 #include "metricsfm/stopwatch.hpp"
+#include "metricsfm/temp_files.hpp"
 #include "sparse_steps.hpp"
 
 namespace fs = std::filesystem;
@@ -152,6 +153,7 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
   run.ws.ClearStage("mapping");
   const Stopwatch clock;
   const std::size_t n = in.images.size();
+  TempFiles temp({run.ws.sparse_tmp(), run.ws.sparse_staged()});  // a failed mapping leaves neither
   RunColmapMapper(run, n, images_dir);
   auto [count, model] = AdoptModels(run.ws);
   const std::string log = (run.ws.log_dir() / "mapping.log").string();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "metricsfm/error.hpp"
@@ -13,6 +14,7 @@
 #include "metricsfm/pipeline/artifacts.hpp"
 #include "metricsfm/pipeline/colmap_runner.hpp"
 #include "metricsfm/stopwatch.hpp"
+#include "metricsfm/temp_files.hpp"
 #include "metricsfm/threads.hpp"
 #include "sparse_steps.hpp"
 
@@ -101,6 +103,15 @@ void ApplyKnownCalibration(const SparseOptions& opt, IngestResult& in) {
       ThrowBadInput("--camera-params", "", "focal length or principal point does not fit the " +
                                                std::to_string(g.camera.width) + " x " + std::to_string(g.camera.height) +
                                                " images");
+    // A focal length far outside the images' size is a typo (or 1e308), and COLMAP's mapper dies on it.
+    const double size = static_cast<double>(std::max(g.camera.width, g.camera.height));
+    const double f = g.camera.MeanFocalLength();
+    if (!(f >= 0.1 * size && f <= 100 * size)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "focal length %.6g px is implausible for %d x %d images (expected %.6g to %.6g px)", f,
+                    static_cast<int>(g.camera.width), static_cast<int>(g.camera.height), 0.1 * size, 100 * size);
+      ThrowBadInput("--camera-params", "", buf);
+    }
     g.prior_focal_length = true;
   }
 }
@@ -153,7 +164,9 @@ std::string RunFeatures(SparseRun& run, const IngestResult& in, const std::strin
   run.ws.ClearStage("features");
   const Stopwatch clock;
   const fs::path tmp_db = run.ws.database_tmp();
-  fs::remove(tmp_db);
+  TempFiles temp({tmp_db, tmp_db.string() + "-journal"});
+  fs::remove(tmp_db);  // what a killed run left
+  fs::remove(tmp_db.string() + "-journal");
   std::size_t keypoints = 0;
   {
     Database db(tmp_db);
@@ -172,6 +185,7 @@ std::string RunFeatures(SparseRun& run, const IngestResult& in, const std::strin
     keypoints = ExtractFeatures(jobs, db, fo).keypoints;
   }
   fs::rename(tmp_db, run.ws.database());
+  temp.Commit();
   const double n = static_cast<double>(in.images.size());
   run.ws.RecordStage("features", {{"seconds", clock.Seconds()}, {"images", n}, {"keypoints", static_cast<double>(keypoints)},
                                   {"keypoints_per_image", static_cast<double>(keypoints) / n}},

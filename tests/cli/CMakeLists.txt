@@ -14,3 +14,6 @@ set_tests_properties(cli_demo_build PROPERTIES FIXTURES_REQUIRED cli_demo_fresh 
                      ENVIRONMENT METRICSFM_CLI_SHARED=${demo_dir})
 add_test(NAME cli_demo_cleanup COMMAND ${CMAKE_COMMAND} -E rm -rf ${demo_dir})
 set_tests_properties(cli_demo_cleanup PROPERTIES FIXTURES_CLEANUP "cli_demo;cli_demo_fresh")
+
+metricsfm_add_test(test_hardening SOURCES test_hardening.cpp)
+add_dependencies(test_hardening metricsfm)

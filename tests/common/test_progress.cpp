@@ -47,7 +47,7 @@ TEST(Progress, WritesPlainLinesToAFile) {
 TEST(Error, ExitCodesAreDistinct) {
   const ErrorKind kinds[] = {ErrorKind::kInternal, ErrorKind::kUsage, ErrorKind::kBadInput,
                              ErrorKind::kReconstructionFailed, ErrorKind::kScaleUndetermined,
-                             ErrorKind::kExternalTool, ErrorKind::kInterrupted};
+                             ErrorKind::kExternalTool, ErrorKind::kBusy, ErrorKind::kInterrupted};
   for (auto a : kinds)
     for (auto b : kinds)
       if (a != b) {

@@ -1,0 +1,73 @@
+#include "metricsfm/pipeline/workspace_lease.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+#include "metricsfm/error.hpp"
+#include "metricsfm/version.hpp"
+
+namespace fs = std::filesystem;
+
+namespace metricsfm {
+namespace {
+
+// A workspace from before the marker: every entry of WS/state is a stage record.
+bool HasStageRecords(const fs::path& root) {
+  std::error_code ec;
+  if (!fs::is_directory(root / "state", ec)) return false;
+  bool any = false;
+  for (const auto& e : fs::directory_iterator(root / "state", ec)) {
+    if (e.path().extension() != ".json") return false;
+    std::ifstream in(e.path());
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find("\"fingerprint\"") == std::string::npos) return false;
+    any = true;
+  }
+  return any;
+}
+
+void ClaimFolder(const fs::path& root) {
+  std::error_code ec;
+  const fs::path marker = root / WorkspaceLease::kMarker;
+  if (fs::exists(marker, ec)) return;
+  if (fs::exists(root, ec) && !fs::is_directory(root, ec)) ThrowBadInput(root.string(), "", "is a file, not a workspace folder");
+  const bool fresh = !fs::exists(root, ec) || fs::is_empty(root, ec);
+  if (!fresh && !HasStageRecords(root))
+    ThrowBadInput(root.string(), "",
+                  "an existing folder that is not a metricsfm workspace (no " + std::string(WorkspaceLease::kMarker) +
+                      "); metricsfm writes only into a new or empty folder or one it made, so give another --workspace");
+  fs::create_directories(root, ec);
+  if (ec) ThrowBadInput(root.string(), "", "cannot create the workspace folder: " + ec.message());
+  std::ofstream out(marker);
+  out << "metricsfm " << kVersion << " workspace\n";
+  if (!out) ThrowBadInput(marker.string(), "", "cannot be written");
+}
+
+}  // namespace
+
+WorkspaceLease::WorkspaceLease(const fs::path& root) {
+  ClaimFolder(root);
+  const fs::path lock = root / kLock;
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) ThrowBadInput(lock.string(), "", std::string("cannot be opened: ") + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw Error(ErrorKind::kBusy, root.string() + ": another metricsfm command is writing this workspace (" +
+                                        lock.string() + " is locked); wait for it to end, or use another --workspace");
+    ThrowBadInput(lock.string(), "", std::string("cannot be locked: ") + std::strerror(err));
+  }
+}
+
+WorkspaceLease::~WorkspaceLease() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+}  // namespace metricsfm
