@@ -13,7 +13,7 @@ metricsfm_add_stage(io
 target_include_directories(metricsfm_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(metricsfm_io PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
-metricsfm_add_stage(ingest SOURCES ingest/images.cpp ingest/video.cpp
+metricsfm_add_stage(ingest SOURCES ingest/images.cpp ingest/image_check.cpp ingest/video.cpp
   DEPS metricsfm_io metricsfm_common opencv_core opencv_imgcodecs opencv_imgproc opencv_videoio opencv_video exiv2lib)
 metricsfm_add_stage(features SOURCES features/sift.cpp
   DEPS metricsfm_io metricsfm_common opencv_core opencv_imgcodecs opencv_imgproc opencv_features2d Threads::Threads)

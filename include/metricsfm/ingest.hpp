@@ -14,7 +14,10 @@ namespace metricsfm {
 
 struct IngestOptions {
   bool recursive = false;
+  // Photos whose header claims more pixels are skipped before decoding (phones reach 200 MP).
+  double max_megapixels = 250;
 
+  void Check() const;
   OptionList ToList() const;
 };
 

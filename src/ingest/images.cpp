@@ -3,11 +3,13 @@
 #include <exiv2/exiv2.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/ingest.hpp"
+#include "image_check.hpp"
 
 namespace fs = std::filesystem;
 
@@ -73,6 +75,18 @@ void ReadExif(const fs::path& path, InputImage& im) {
   }
 }
 
+// Refusals decided before decoding: a header claiming more pixels than the limit.
+std::string ImageProblem(const fs::path& f, const IngestOptions& options) {
+  std::uint64_t w = 0, h = 0;
+  if (!HeaderPixelSize(f, w, h)) return "";
+  const double megapixels = static_cast<double>(w) * static_cast<double>(h) / 1e6;
+  if (megapixels <= options.max_megapixels) return "";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "its header claims %llu x %llu pixels (%.0f megapixels, over the limit of %.0f)",
+                static_cast<unsigned long long>(w), static_cast<unsigned long long>(h), megapixels, options.max_megapixels);
+  return buf;
+}
+
 }  // namespace
 
 IngestResult IngestImages(const fs::path& dir, const IngestOptions& options) {
@@ -97,10 +111,24 @@ IngestResult IngestImages(const fs::path& dir, const IngestOptions& options) {
     InputImage im;
     im.path = fs::absolute(f);
     im.name = fs::relative(f, dir).generic_string();
+    const std::string problem = ImageProblem(f, options);
+    if (!problem.empty()) {
+      result.warnings.push_back(f.string() + ": skipped, " + problem);
+      continue;
+    }
     // Decoding the pixels is the only reliable test of a corrupt file.
-    const cv::Mat pixels = cv::imread(f.string(), cv::IMREAD_GRAYSCALE | cv::IMREAD_IGNORE_ORIENTATION);
+    cv::Mat pixels;
+    try {
+      pixels = cv::imread(f.string(), cv::IMREAD_GRAYSCALE | cv::IMREAD_IGNORE_ORIENTATION);
+    } catch (const cv::Exception&) {
+      pixels.release();  // OpenCV refuses sizes it cannot hold: the file is skipped as unreadable
+    }
     if (pixels.empty() || pixels.cols < 16 || pixels.rows < 16) {
       result.warnings.push_back(f.string() + ": skipped, corrupt or unreadable image");
+      continue;
+    }
+    if (!JpegIsComplete(f)) {
+      result.warnings.push_back(f.string() + ": skipped, truncated JPEG (no end-of-image marker)");
       continue;
     }
     im.width = pixels.cols;
@@ -135,6 +163,10 @@ IngestResult IngestImages(const fs::path& dir, const IngestOptions& options) {
 
 namespace metricsfm {
 
-OptionList IngestOptions::ToList() const { return OptionList().Add("recursive", recursive); }
+void IngestOptions::Check() const { CheckPositive("IngestOptions.max_megapixels", max_megapixels); }
+
+OptionList IngestOptions::ToList() const {
+  return OptionList().Add("recursive", recursive).Add("max_megapixels", max_megapixels);
+}
 
 }  // namespace metricsfm

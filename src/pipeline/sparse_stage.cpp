@@ -199,6 +199,7 @@ std::string RunFeatures(SparseRun& run, const IngestResult& in, const std::strin
 
 void SparseOptions::Check() const {
   if (images.empty() == video.empty()) throw Error(ErrorKind::kUsage, "give --images DIR or --video FILE");
+  ingest.Check();
   video_options.Check();
   features.Check();
   match.Check();

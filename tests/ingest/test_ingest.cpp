@@ -120,3 +120,59 @@ TEST(Ingest, ReadsExifFocalMakeModelAndOrientation) {
   EXPECT_TRUE(r.cameras[0].prior_focal_length);
   EXPECT_EQ(r.images[0].width, 400) << "stored layout: orientation recorded, not applied";
 }
+
+namespace {
+
+std::uint32_t Crc32(const std::string& bytes) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (unsigned char b : bytes) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+  }
+  return c ^ 0xFFFFFFFFu;
+}
+
+void Be32(std::string& s, std::uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) s.push_back(static_cast<char>((v >> shift) & 0xFF));
+}
+
+// A valid PNG signature and IHDR (correct CRC) claiming width x height, and nothing else.
+void PngHeaderOnly(const fs::path& p, std::uint32_t width, std::uint32_t height) {
+  std::string ihdr = "IHDR";
+  Be32(ihdr, width);
+  Be32(ihdr, height);
+  ihdr += std::string("\x08\x00\x00\x00\x00", 5);  // 8-bit grey, no interlace
+  std::string png = "\x89PNG\r\n\x1a\n";
+  Be32(png, 13);
+  png += ihdr;
+  Be32(png, Crc32(ihdr));
+  png += std::string(600, '\0');
+  std::ofstream(p, std::ios::binary) << png;
+}
+
+}  // namespace
+
+TEST(Ingest, HugeHeadersAndTruncatedJpegsAreSkippedAndNamed) {
+  test::TempDir dir;
+  Noise(dir / "a.jpg", 640, 480, 1);
+  Noise(dir / "b.jpg", 640, 480, 2);
+  Noise(dir / "c.jpg", 640, 480, 3);
+  {  // c.jpg cut to a third of its bytes: decodable, but most of it is missing
+    const auto size = fs::file_size(dir / "c.jpg");
+    fs::resize_file(dir / "c.jpg", size / 3);
+  }
+  PngHeaderOnly(dir / "huge.png", 100000, 100000);
+  const IngestResult r = IngestImages(dir.path());
+  ASSERT_EQ(r.images.size(), 2u);
+  EXPECT_EQ(r.images[0].name, "a.jpg");
+  EXPECT_EQ(r.images[1].name, "b.jpg");
+  std::string all;
+  for (const auto& w : r.warnings) all += w + "\n";
+  EXPECT_NE(all.find("c.jpg: skipped, truncated JPEG (no end-of-image marker)"), std::string::npos) << all;
+  EXPECT_NE(all.find("huge.png: skipped, its header claims 100000 x 100000 pixels"), std::string::npos) << all;
+  // The limit is an option: a lower one skips the good photos too.
+  IngestOptions strict;
+  strict.max_megapixels = 0.1;
+  EXPECT_NE(IngestError(dir.path()).size(), 0u);
+  EXPECT_NE(test::ErrorMessage([&] { IngestImages(dir.path(), strict); }).find("no readable image"), std::string::npos);
+}
