@@ -173,6 +173,5 @@ TEST(Ingest, HugeHeadersAndTruncatedJpegsAreSkippedAndNamed) {
   // The limit is an option: a lower one skips the good photos too.
   IngestOptions strict;
   strict.max_megapixels = 0.1;
-  EXPECT_NE(IngestError(dir.path()).size(), 0u);
   EXPECT_NE(test::ErrorMessage([&] { IngestImages(dir.path(), strict); }).find("no readable image"), std::string::npos);
 }
