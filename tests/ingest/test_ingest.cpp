@@ -136,17 +136,23 @@ void Be32(std::string& s, std::uint32_t v) {
   for (int shift = 24; shift >= 0; shift -= 8) s.push_back(static_cast<char>((v >> shift) & 0xFF));
 }
 
-// A valid PNG signature and IHDR (correct CRC) claiming width x height, and nothing else.
+void Chunk(std::string& png, const std::string& type, const std::string& data) {
+  Be32(png, static_cast<std::uint32_t>(data.size()));
+  png += type + data;
+  Be32(png, Crc32(type + data));
+}
+
+// A well-formed PNG (IHDR, a small IDAT, IEND; correct CRCs) whose header claims width x height:
+// a few hundred bytes that a decoder would have to allocate width x height pixels for.
 void PngHeaderOnly(const fs::path& p, std::uint32_t width, std::uint32_t height) {
-  std::string ihdr = "IHDR";
+  std::string ihdr;
   Be32(ihdr, width);
   Be32(ihdr, height);
   ihdr += std::string("\x08\x00\x00\x00\x00", 5);  // 8-bit grey, no interlace
   std::string png = "\x89PNG\r\n\x1a\n";
-  Be32(png, 13);
-  png += ihdr;
-  Be32(png, Crc32(ihdr));
-  png += std::string(600, '\0');
+  Chunk(png, "IHDR", ihdr);
+  Chunk(png, "IDAT", std::string(600, '\0'));
+  Chunk(png, "IEND", "");
   std::ofstream(p, std::ios::binary) << png;
 }
 
@@ -170,6 +176,14 @@ TEST(Ingest, HugeHeadersAndTruncatedJpegsAreSkippedAndNamed) {
   for (const auto& w : r.warnings) all += w + "\n";
   EXPECT_NE(all.find("c.jpg: skipped, truncated JPEG (no end-of-image marker)"), std::string::npos) << all;
   EXPECT_NE(all.find("huge.png: skipped, its header claims 100000 x 100000 pixels"), std::string::npos) << all;
+  // Past the header check, OpenCV refuses to allocate that much: still a skipped file, no exception.
+  IngestOptions loose;
+  loose.max_megapixels = 1e9;
+  const IngestResult decoded = IngestImages(dir.path(), loose);
+  EXPECT_EQ(decoded.images.size(), 2u);
+  std::string why;
+  for (const auto& w : decoded.warnings) why += w + "\n";
+  EXPECT_NE(why.find("huge.png: skipped, corrupt or unreadable image"), std::string::npos) << why;
   // The limit is an option: a lower one skips the good photos too.
   IngestOptions strict;
   strict.max_megapixels = 0.1;
