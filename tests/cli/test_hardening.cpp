@@ -83,7 +83,9 @@ TEST(Hardening, ImplausibleCameraParametersAreBadInput) {
   const auto r = RunCli({"reconstruct", "--images", (scene / "images").string(), "-w", (tmp / "ws").string(),
                          "--camera-model", "PINHOLE", "--camera-params", "1e308,1e308,80,60", "--quiet"});
   EXPECT_EQ(r.rc, 3) << r.out;
-  EXPECT_TRUE(Has(r.out, "--camera-params: focal length 1e+308 px is implausible for 160 x 120 images")) << r.out;
+  EXPECT_TRUE(Has(r.out, "--camera-params: focal length")) << r.out;
+  EXPECT_TRUE(Has(r.out, "px is implausible for 160 x 120 images (expected 16 to 16000 px)")) << r.out;
+  EXPECT_FALSE(fs::exists(tmp / "ws" / "database.db")) << "refused before the features";
 }
 
 TEST(Hardening, AFolderThatIsNotAWorkspaceIsNeverWrittenInto) {
