@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/version.hpp"
@@ -16,9 +17,17 @@ namespace fs = std::filesystem;
 namespace metricsfm {
 namespace {
 
-// A workspace from before the marker: every entry of WS/state is a stage record.
-bool HasStageRecords(const fs::path& root) {
+// A workspace from before the marker: its report.json is ours ({"stages": {...}, "warnings": [...]})
+// beside one of our folders (what `scale --model`/`--cloud` wrote), or every entry of WS/state is a
+// stage record.
+bool IsOlderWorkspace(const fs::path& root) {
   std::error_code ec;
+  std::ifstream report(root / "report.json");
+  const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  const bool our_report = text.find("\"stages\"") != std::string::npos && text.find("\"warnings\"") != std::string::npos;
+  bool our_folder = false;
+  for (const char* f : {"aligned", "metric", "sparse", "dense"}) our_folder = our_folder || fs::is_directory(root / f, ec);
+  if (our_report && our_folder) return true;
   if (!fs::is_directory(root / "state", ec)) return false;
   bool any = false;
   for (const auto& e : fs::directory_iterator(root / "state", ec)) {
@@ -37,7 +46,7 @@ void ClaimFolder(const fs::path& root) {
   if (fs::exists(marker, ec)) return;
   if (fs::exists(root, ec) && !fs::is_directory(root, ec)) ThrowBadInput(root.string(), "", "is a file, not a workspace folder");
   const bool fresh = !fs::exists(root, ec) || fs::is_empty(root, ec);
-  if (!fresh && !HasStageRecords(root))
+  if (!fresh && !IsOlderWorkspace(root))
     ThrowBadInput(root.string(), "",
                   "an existing folder that is not a metricsfm workspace (no " + std::string(WorkspaceLease::kMarker) +
                       "); metricsfm writes only into a new or empty folder or one it made, so give another --workspace");

@@ -107,6 +107,13 @@ TEST(Hardening, AFolderThatIsNotAWorkspaceIsNeverWrittenInto) {
   EXPECT_EQ(ReadText(mine / "database.db"), "my own database");
   EXPECT_EQ(ReadText(mine / "report.json"), "{\"mine\": true}");
   EXPECT_EQ(std::distance(fs::directory_iterator(mine), fs::directory_iterator()), 2) << "nothing added";
+  // A workspace of an older metricsfm (no marker: `scale --cloud` wrote report.json and aligned/) is ours.
+  const fs::path older = tmp / "older";
+  fs::create_directories(older / "aligned");
+  { std::ofstream(older / "report.json") << R"({"stages": {"align": {"seconds": 1}}, "warnings": []})"; }
+  const auto reuse = RunCli({"align", "--cloud", (scene / "scan.ply").string(), "-w", older.string(), "--quiet"});
+  EXPECT_EQ(reuse.rc, 0) << reuse.out;
+  EXPECT_TRUE(fs::exists(older / ".metricsfm-workspace"));
   // A new folder, or an empty one, becomes a workspace with its marker.
   fs::create_directories(tmp / "empty");
   const auto ok = RunCli({"align", "--cloud", (scene / "scan.ply").string(), "-w", (tmp / "empty").string(), "--quiet"});

@@ -13,7 +13,8 @@ class WorkspaceLease {
   // Creates `root` (and its marker) when missing or empty; refuses (kBadInput, exit 3) an
   // existing non-empty folder without the marker, naming it; then takes the lock, refusing
   // (kBusy, exit 8) when another process holds it. Workspaces made before the marker existed are
-  // recognised by their WS/state/ stage records and given one.
+  // recognised (their report.json beside aligned/, metric/, sparse/ or dense/, or their WS/state/
+  // stage records) and given one.
   explicit WorkspaceLease(const std::filesystem::path& root);
   ~WorkspaceLease();
   WorkspaceLease(const WorkspaceLease&) = delete;
