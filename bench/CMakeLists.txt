@@ -29,3 +29,8 @@ if(TARGET metricsfm_test_support)
   target_compile_options(bench_scale_synth PRIVATE ${METRICSFM_WARNINGS})
   target_link_libraries(bench_scale_synth PRIVATE metricsfm_refine metricsfm_synth metricsfm_test_support)
 endif()
+
+# The CLI fuzzer (bench/fuzz.sh cli): random argument vectors through the real parser.
+add_executable(fuzz_cli fuzz_cli.cpp)
+target_compile_options(fuzz_cli PRIVATE ${METRICSFM_WARNINGS})
+target_link_libraries(fuzz_cli PRIVATE metricsfm_cli)

@@ -13,8 +13,10 @@ metricsfm_add_stage(io
 target_include_directories(metricsfm_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(metricsfm_io PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
-metricsfm_add_stage(ingest SOURCES ingest/images.cpp ingest/image_check.cpp ingest/video.cpp
-  DEPS metricsfm_io metricsfm_common opencv_core opencv_imgcodecs opencv_imgproc opencv_videoio opencv_video exiv2lib)
+metricsfm_add_stage(ingest SOURCES ingest/images.cpp ingest/image_check.cpp ingest/heif_image.cpp ingest/staging.cpp
+                            ingest/video.cpp
+  DEPS metricsfm_io metricsfm_common opencv_core opencv_imgcodecs opencv_imgproc opencv_videoio opencv_video exiv2lib
+       heif)
 metricsfm_add_stage(features SOURCES features/sift.cpp
   DEPS metricsfm_io metricsfm_common opencv_core opencv_imgcodecs opencv_imgproc opencv_features2d Threads::Threads)
 metricsfm_add_stage(sfm SOURCES sfm/matching.cpp
@@ -26,13 +28,14 @@ metricsfm_add_stage(synth
   DEPS metricsfm_io metricsfm_common nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_videoio
        Threads::Threads)
 
-foreach(folder geometry dense segment align scale refine eval report pipeline)
+foreach(folder geometry dense segment align scale refine measure eval report pipeline)
   add_subdirectory(${folder})
 endforeach()
 
-add_executable(metricsfm cli/main.cpp cli/cmd_pipeline.cpp cli/cmd_scale.cpp cli/cmd_evaluate.cpp cli/cmd_tools.cpp
-                         cli/cmd_synth.cpp)
+metricsfm_add_stage(cli SOURCES cli/app.cpp cli/cmd_pipeline.cpp cli/cmd_scale.cpp cli/cmd_evaluate.cpp cli/cmd_tools.cpp
+                         cli/cmd_synth.cpp
+  DEPS metricsfm_pipeline metricsfm_synth metricsfm_eval metricsfm_io metricsfm_common CLI11::CLI11)
+add_executable(metricsfm cli/main.cpp)
 target_compile_options(metricsfm PRIVATE ${METRICSFM_WARNINGS})
-target_link_libraries(metricsfm PRIVATE metricsfm_pipeline metricsfm_synth metricsfm_eval metricsfm_io
-                                        metricsfm_common CLI11::CLI11)
+target_link_libraries(metricsfm PRIVATE metricsfm_cli)
 set_target_properties(metricsfm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

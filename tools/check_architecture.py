@@ -25,7 +25,7 @@ problems = []
 # Third-party include prefixes and the name the design table uses for each.
 THIRD_PARTY = {
     "Eigen/": "Eigen", "opencv2/": "OpenCV", "pcl/": "PCL", "ceres/": "Ceres", "nlohmann/": "nlohmann-json",
-    "exiv2/": "exiv2", "sqlite3.h": "SQLite", "CLI/": "CLI11", "omp.h": "OpenMP", "gtest/": "GoogleTest",
+    "exiv2/": "exiv2", "libheif/": "libheif", "sqlite3.h": "SQLite", "CLI/": "CLI11", "omp.h": "OpenMP", "gtest/": "GoogleTest",
 }
 POSIX = ("sys/", "unistd.h", "fcntl.h", "signal.h", "spawn.h", "poll.h", "errno.h", "wait.h", "dirent.h")
 # Top-level public headers that belong to the common library (the rest are named after theirs).
@@ -75,7 +75,10 @@ def cmake_libraries():
             link = re.search(r"target_link_libraries\(\s*metricsfm\s+PRIVATE(.*?)\)", text, re.S)
             deps = {d[len("metricsfm_"):] for d in (link.group(1).split() if link else []) if d.startswith("metricsfm_")}
             files_of = {os.path.normpath(os.path.join(dirpath, s)) for s in m.group(1).split()}
-            libs["cli"] = ("src/cli", deps, files_of)
+            if "cli" in libs:  # the program is main() over the cli library: its file belongs to it
+                libs["cli"][2].update(files_of)
+            else:
+                libs["cli"] = ("src/cli", deps, files_of)
     return libs
 
 

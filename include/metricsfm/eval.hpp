@@ -55,6 +55,9 @@ struct EvalOptions {
   double icp_voxel_m = 0;  // 0: chosen from the scene size (about 1/300 of its diagonal, >= 1 cm)
   bool write_report = true;  // report.html beside eval.json
   int threads = 0;           // 0: all cores
+  // The model's image names that differ from the names the reference poses use: a workspace's
+  // safe names -> the user's (the pipeline's RunEvaluate fills it from WS/ingest.json).
+  std::map<std::string, std::string> image_names;
 
   void Check() const;        // kUsage naming the flag (--reference-unit, --reference-up, ...)
 };

@@ -22,7 +22,8 @@ struct IngestOptions {
 };
 
 struct InputImage {
-  std::string name;             // path relative to the image folder, '/'-separated (COLMAP's image name)
+  std::string name;             // path relative to the image folder, '/'-separated: the user's name, in every report
+  std::string file;             // its safe name in the workspace's image folder: what COLMAP and dense see
   std::filesystem::path path;   // absolute path
   int width = 0, height = 0;    // stored pixel size (before EXIF orientation)
   std::string make, model;      // EXIF camera make and model, empty when absent
@@ -45,10 +46,20 @@ struct IngestResult {
   std::vector<std::string> warnings;    // skipped files, each naming the file and why
 };
 
-// Lists and checks the images under `dir`. Non-images are skipped with a warning, corrupt images
+// Lists and checks the images under `dir` (JPEG, PNG, TIFF, HEIC/HEIF 8- or 10-bit). Non-images are skipped with a warning, corrupt images
 // are skipped and named. Throws kBadInput when the folder is missing or holds fewer than two
 // readable images.
 IngestResult IngestImages(const std::filesystem::path& dir, const IngestOptions& options = {});
+
+// The safe name of an image called `name`: ASCII letters, digits and ._- kept, anything else
+// (spaces, newlines, other bytes) made '_', no component starting with '.'; ".jpg" appended for
+// a decoded copy (HEIF, which COLMAP cannot read).
+std::string SafeImageName(const std::string& name, bool decoded_copy = false);
+// Sets every image's `file`: its safe name, numbered ("_2") where two names meet.
+void AssignSafeNames(std::vector<InputImage>& images);
+// Puts `image` into `folder` under its `file` name: a link to the user's file, or for HEIF a
+// JPEG of the decoded pixels. Throws kBadInput naming the file when that fails.
+void StageImage(const InputImage& image, const std::filesystem::path& folder);
 
 // Video: keyframes chosen by image motion (a new keyframe once tracked features have moved by
 // `min_motion` of the image width, or too few of them survive), the sharpest of the next few

@@ -44,7 +44,7 @@ struct ReconstructCommand {
 
 void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
   SparseOptions& o = c.sparse;
-  auto* images = cmd->add_option("--images", o.images, "Folder of photos (JPEG, PNG, TIFF)");
+  auto* images = cmd->add_option("--images", o.images, "Folder of photos (JPEG, PNG, TIFF, HEIC/HEIF)");
   auto* video = cmd->add_option("--video", o.video, "Video file (MP4, MOV, ...)");
   images->excludes(video);
   cmd->add_flag("--recursive", o.ingest.recursive, "Look for images in subfolders too");
@@ -89,7 +89,7 @@ void RunSparseAndDense(const ReconstructCommand& c, const GlobalOptions& g) {
 }  // namespace
 
 void AddRun(CLI::App& app, GlobalOptions& g) {
-  auto* cmd = app.add_subcommand("run", "Photos or video in, metric model out: reconstruct, align, segment, scale");
+  auto* cmd = app.add_subcommand("run", "Photos or video in, metric model out: reconstruct, align, segment, scale, measure");
   auto rc = std::make_shared<ReconstructCommand>();
   auto sc = std::make_shared<ScaleCommand>();
   AddInputFlags(cmd, *rc);
@@ -101,6 +101,10 @@ void AddRun(CLI::App& app, GlobalOptions& g) {
     const WorkspaceLease lease(g.workspace);
     RunSparseAndDense(*rc, g);
     RunAlignAndScale(*sc, g, true);
+    Workspace ws(g.workspace);
+    MeasureStageOptions measure;
+    measure.force = rc->sparse.force;
+    RunMeasureAndPrint(measure, ws);
   });
 }
 

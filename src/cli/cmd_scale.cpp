@@ -1,10 +1,12 @@
 // align and scale (the second half of run): the source (a workspace, any COLMAP model or a bare
 // point cloud) through the align stage into WS/aligned, then the scale stage into WS/metric.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "commands.hpp"
 #include "metricsfm/error.hpp"
+#include "metricsfm/pipeline/measure_stage.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,7 +33,25 @@ void PrintScale(const ScaleSummary& s, const Workspace& ws) {
   std::printf("report: %s\n", ws.report_html().c_str());
 }
 
+std::string Figure(const char* name, const Measurement& m, const char* unit) {
+  if (!m.known()) return std::string(name) + " unknown";
+  char buf[160];
+  if (std::isfinite(m.hi95))
+    std::snprintf(buf, sizeof buf, "%s %.2f %s [%.2f, %.2f]", name, m.value, unit, m.lo95, m.hi95);
+  else
+    std::snprintf(buf, sizeof buf, "%s at least %.2f %s", name, m.value, unit);
+  return buf;
+}
+
 }  // namespace
+
+void RunMeasureAndPrint(const MeasureStageOptions& options, Workspace& ws) {
+  const MeasureSummary s = RunMeasure(options, ws);
+  for (const auto& w : s.room.warnings) std::fprintf(stderr, "metricsfm: warning: measure: %s\n", w.c_str());
+  std::printf("measure: %s, %s, %s, %s (95 %% intervals) -> %s%s\n", Figure("width", s.room.width, "m").c_str(),
+              Figure("length", s.room.length, "m").c_str(), Figure("ceiling", s.room.ceiling_height, "m").c_str(),
+              Figure("floor area", s.room.floor_area, "m2").c_str(), s.room_json.c_str(), s.resumed ? " (resumed)" : "");
+}
 
 void ScaleCommand::Resolve(const GlobalOptions& g) {
   WorkspaceRoot(g);  // the usage error first
@@ -98,6 +118,25 @@ void AddScale(CLI::App& app, GlobalOptions& g) {
     c->Resolve(g);
     const WorkspaceLease lease(c->WorkspaceRoot(g));
     RunAlignAndScale(*c, g, true);
+  });
+}
+
+void AddMeasure(CLI::App& app, GlobalOptions& g) {
+  auto* cmd = app.add_subcommand("measure", "Room width, length, ceiling height, floor area and walls with 95 % intervals "
+                                            "(WS/metric/room.json)");
+  auto o = std::make_shared<MeasureStageOptions>();
+  cmd->add_flag("--force", o->force, "Recompute even when WS/metric/room.json is current");
+  cmd->add_option("--min-wall-top", o->measure.min_wall_top_m, "Vertical segments whose top is lower are furniture (m)")
+      ->capture_default_str();
+  cmd->add_option("--min-wall-height", o->measure.min_wall_height_m, "Vertical segments spanning less height are furniture (m)")
+      ->capture_default_str();
+  cmd->callback([o, &g] {
+    if (g.workspace.empty()) throw Error(ErrorKind::kUsage, "give --workspace DIR");
+    g.Check();
+    o->Check();
+    const WorkspaceLease lease(g.workspace);
+    Workspace ws(g.workspace);
+    RunMeasureAndPrint(*o, ws);
   });
 }
 

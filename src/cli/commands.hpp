@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "metricsfm/pipeline/measure_stage.hpp"
 #include "metricsfm/pipeline/scale_stage.hpp"
 #include "metricsfm/pipeline/workspace_lease.hpp"
 
@@ -40,7 +41,11 @@ void AddScaleFlags(CLI::App* cmd, ScaleCommand& command);   // --no-image-lines,
 // Resolve first; the caller holds the workspace's lease.
 void RunAlignAndScale(ScaleCommand& command, const GlobalOptions& global, bool scale);
 
+// WS/metric/room.json from the workspace's metric model; prints the figures.
+void RunMeasureAndPrint(const MeasureStageOptions& options, Workspace& ws);
+
 void AddRun(CLI::App& app, GlobalOptions& global);
+void AddMeasure(CLI::App& app, GlobalOptions& global);
 void AddReconstruct(CLI::App& app, GlobalOptions& global);
 void AddScale(CLI::App& app, GlobalOptions& global);
 void AddAlign(CLI::App& app, GlobalOptions& global);

@@ -28,8 +28,10 @@ void LoadModel(const EvalOptions& o, EvalInputs& in) {
   if (!in.model_dir.empty()) {
     const Reconstruction rec = ReadModel(in.model_dir);
     for (const auto& [id, im] : rec.images) {
-      in.centres.emplace_back(im.name, im.ProjectionCenter());
-      in.world_to_cam[im.name] = im.RotationWorldToCamera();
+      const auto renamed = o.image_names.find(im.name);
+      const std::string& name = renamed == o.image_names.end() ? im.name : renamed->second;
+      in.centres.emplace_back(name, im.ProjectionCenter());
+      in.world_to_cam[name] = im.RotationWorldToCamera();
     }
     if (in.cloud_file.empty()) {
       for (const auto& [id, p] : rec.points3D) {

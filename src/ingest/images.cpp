@@ -9,6 +9,7 @@
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/ingest.hpp"
+#include "heif_image.hpp"
 #include "image_check.hpp"
 
 namespace fs = std::filesystem;
@@ -32,7 +33,8 @@ namespace {
 
 bool IsImageExtension(std::string ext) {
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".jpg" || ext == ".jpeg" || ext == ".png" || ext == ".tif" || ext == ".tiff";
+  return ext == ".jpg" || ext == ".jpeg" || ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".heic" ||
+         ext == ".heif" || ext == ".hif";
 }
 
 double Rational(const Exiv2::ExifData& exif, const char* key) {
@@ -50,26 +52,40 @@ std::string Text(const Exiv2::ExifData& exif, const char* key) {
   return s;
 }
 
+void ApplyExif(const Exiv2::ExifData& exif, InputImage& im) {
+  if (exif.empty()) return;
+  im.make = Text(exif, "Exif.Image.Make");
+  im.model = Text(exif, "Exif.Image.Model");
+  const double orientation = Rational(exif, "Exif.Image.Orientation");
+  if (orientation >= 1 && orientation <= 8) im.orientation = static_cast<int>(orientation);
+  ExifFocal f;
+  f.focal_mm = Rational(exif, "Exif.Photo.FocalLength");
+  f.focal_35mm = Rational(exif, "Exif.Photo.FocalLengthIn35mmFilm");
+  f.plane_x_res = Rational(exif, "Exif.Photo.FocalPlaneXResolution");
+  const double unit = Rational(exif, "Exif.Photo.FocalPlaneResolutionUnit");
+  if (unit > 0) f.plane_unit = static_cast<int>(unit);
+  f.plane_width = static_cast<int>(Rational(exif, "Exif.Photo.PixelXDimension"));
+  im.focal_px = FocalFromExif(f, im.width, im.height);
+  im.focal_from_exif = im.focal_px > 0;
+}
+
 // EXIF fields of one file; an image without EXIF (PNG, stripped JPEG) gives defaults.
 void ReadExif(const fs::path& path, InputImage& im) {
   try {
+    if (IsHeifFile(path)) {
+      HeifHeader header;
+      std::string error;
+      if (!ReadHeifHeader(path, header, error) || header.exif.empty()) return;
+      Exiv2::ExifData exif;
+      Exiv2::ExifParser::decode(exif, reinterpret_cast<const Exiv2::byte*>(header.exif.data()),
+                                static_cast<std::uint32_t>(header.exif.size()));
+      ApplyExif(exif, im);
+      im.orientation = 1;  // the decoded pixels already have the file's rotation boxes applied
+      return;
+    }
     auto image = Exiv2::ImageFactory::open(path.string());
     image->readMetadata();
-    const Exiv2::ExifData& exif = image->exifData();
-    if (exif.empty()) return;
-    im.make = Text(exif, "Exif.Image.Make");
-    im.model = Text(exif, "Exif.Image.Model");
-    const double orientation = Rational(exif, "Exif.Image.Orientation");
-    if (orientation >= 1 && orientation <= 8) im.orientation = static_cast<int>(orientation);
-    ExifFocal f;
-    f.focal_mm = Rational(exif, "Exif.Photo.FocalLength");
-    f.focal_35mm = Rational(exif, "Exif.Photo.FocalLengthIn35mmFilm");
-    f.plane_x_res = Rational(exif, "Exif.Photo.FocalPlaneXResolution");
-    const double unit = Rational(exif, "Exif.Photo.FocalPlaneResolutionUnit");
-    if (unit > 0) f.plane_unit = static_cast<int>(unit);
-    f.plane_width = static_cast<int>(Rational(exif, "Exif.Photo.PixelXDimension"));
-    im.focal_px = FocalFromExif(f, im.width, im.height);
-    im.focal_from_exif = im.focal_px > 0;
+    ApplyExif(image->exifData(), im);
   } catch (const Exiv2::Error&) {
     // Unreadable metadata is not fatal: the pixels decide whether the image is usable.
   }
@@ -78,13 +94,31 @@ void ReadExif(const fs::path& path, InputImage& im) {
 // Refusals decided before decoding: a header claiming more pixels than the limit.
 std::string ImageProblem(const fs::path& f, const IngestOptions& options) {
   std::uint64_t w = 0, h = 0;
-  if (!HeaderPixelSize(f, w, h)) return "";
+  HeifHeader heif;
+  std::string error;
+  if (IsHeifFile(f)) {
+    if (!ReadHeifHeader(f, heif, error)) return "unreadable HEIF (" + error + ")";
+    w = static_cast<std::uint64_t>(heif.width);
+    h = static_cast<std::uint64_t>(heif.height);
+  } else if (!HeaderPixelSize(f, w, h)) {
+    return "";
+  }
   const double megapixels = static_cast<double>(w) * static_cast<double>(h) / 1e6;
   if (megapixels <= options.max_megapixels) return "";
   char buf[160];
   std::snprintf(buf, sizeof buf, "its header claims %llu x %llu pixels (%.0f megapixels, over the limit of %.0f)",
                 static_cast<unsigned long long>(w), static_cast<unsigned long long>(h), megapixels, options.max_megapixels);
   return buf;
+}
+
+cv::Mat DecodeForCheck(const fs::path& f) {
+  std::string error;
+  if (IsHeifFile(f)) return DecodeHeif(f, error);
+  try {
+    return cv::imread(f.string(), cv::IMREAD_GRAYSCALE | cv::IMREAD_IGNORE_ORIENTATION);
+  } catch (const cv::Exception&) {
+    return {};  // OpenCV refuses sizes it cannot hold: the file is skipped as unreadable
+  }
 }
 
 }  // namespace
@@ -98,7 +132,7 @@ IngestResult IngestImages(const fs::path& dir, const IngestOptions& options) {
     if (!e.is_regular_file()) return;
     if (IsImageExtension(e.path().extension().string())) files.push_back(e.path());
     else if (e.path().filename().string()[0] != '.')
-      result.warnings.push_back(e.path().string() + ": skipped, not an image (JPEG, PNG or TIFF)");
+      result.warnings.push_back(e.path().string() + ": skipped, not an image (JPEG, PNG, TIFF or HEIC)");
   };
   if (options.recursive)
     for (const auto& e : fs::recursive_directory_iterator(dir)) consider(e);
@@ -117,12 +151,7 @@ IngestResult IngestImages(const fs::path& dir, const IngestOptions& options) {
       continue;
     }
     // Decoding the pixels is the only reliable test of a corrupt file.
-    cv::Mat pixels;
-    try {
-      pixels = cv::imread(f.string(), cv::IMREAD_GRAYSCALE | cv::IMREAD_IGNORE_ORIENTATION);
-    } catch (const cv::Exception&) {
-      pixels.release();  // OpenCV refuses sizes it cannot hold: the file is skipped as unreadable
-    }
+    const cv::Mat pixels = DecodeForCheck(f);
     if (pixels.empty() || pixels.cols < 16 || pixels.rows < 16) {
       result.warnings.push_back(f.string() + ": skipped, corrupt or unreadable image");
       continue;
@@ -152,8 +181,9 @@ IngestResult IngestImages(const fs::path& dir, const IngestOptions& options) {
     im.camera = it->second;
     result.images.push_back(std::move(im));
   }
+  AssignSafeNames(result.images);
   if (result.images.empty())
-    ThrowBadInput(dir.string(), "", files.empty() ? "no images (JPEG, PNG or TIFF) in the folder" : "no readable image in the folder");
+    ThrowBadInput(dir.string(), "", files.empty() ? "no images (JPEG, PNG, TIFF or HEIC) in the folder" : "no readable image in the folder");
   if (result.images.size() < 2)
     ThrowBadInput(dir.string(), "", "only one readable image: a reconstruction needs at least two views");
   return result;

@@ -19,17 +19,28 @@ ordered_json ReadJsonFile(const fs::path& file) {
   }
 }
 
+namespace {
+
+// A file name need not be UTF-8 (a Latin-1 camera card): its bad bytes become U+FFFD rather than
+// an exception halfway through a stage.
+template <typename Json>
+std::string Dump(const Json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::detail::error_handler_t::replace);
+}
+
+}  // namespace
+
 ordered_json ReadJsonFileOrEmpty(const fs::path& file) {
   if (!fs::exists(file)) return ordered_json::object();
   return ReadJsonFile(file);
 }
 
 void WriteJsonFile(const fs::path& file, const ordered_json& j, int indent) {
-  WriteFileAtomically(file, [&](std::ofstream& out) { out << j.dump(indent) << "\n"; }, false);
+  WriteFileAtomically(file, [&](std::ofstream& out) { out << Dump(j, indent) << "\n"; }, false);
 }
 
 void WriteJsonFile(const fs::path& file, const nlohmann::json& j, int indent) {
-  WriteFileAtomically(file, [&](std::ofstream& out) { out << j.dump(indent) << "\n"; }, false);
+  WriteFileAtomically(file, [&](std::ofstream& out) { out << Dump(j, indent) << "\n"; }, false);
 }
 
 ordered_json MatrixToJson(const Eigen::MatrixXd& m) {

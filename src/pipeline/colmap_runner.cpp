@@ -164,9 +164,14 @@ ColmapInfo ParseColmapBanner(const std::string& text) {
 }
 
 fs::path ColmapRunner::Locate(const std::string& explicit_binary) {
+  // A path the user typed is their input (exit 3, naming the flag); one from the environment is the
+  // machine's setup (exit 7).
   auto check = [](const fs::path& p, const std::string& origin) {
-    if (!IsExecutable(p))
-      throw Error(ErrorKind::kExternalTool, p.string() + " (from " + origin + ") is not an executable colmap program");
+    if (!IsExecutable(p)) {
+      const std::string what = p.string() + " (from " + origin + ") is not an executable colmap program";
+      if (origin == "--colmap") ThrowBadInput("--colmap", "", p.string() + " is not an executable colmap program");
+      throw Error(ErrorKind::kExternalTool, what);
+    }
     return p;
   };
   if (!explicit_binary.empty()) return check(explicit_binary, "--colmap");
@@ -189,9 +194,12 @@ ColmapRunner::ColmapRunner(fs::path log_dir, const std::string& explicit_binary)
   const int rc = RunProcess({info_.binary.string(), "-h"}, {}, [&](const std::string& l) { text += l + "\n"; },
                             {"QT_QPA_PLATFORM=offscreen"});
   const auto parsed = ParseColmapBanner(text);
-  if (parsed.version.empty())
-    throw Error(ErrorKind::kExternalTool, info_.binary.string() + " -h (exit " + std::to_string(rc) +
-                                              ") does not print a COLMAP version: is it COLMAP?");
+  if (parsed.version.empty()) {
+    const std::string what = info_.binary.string() + " -h (exit " + std::to_string(rc) +
+                             ") does not print a COLMAP version: is it COLMAP?";
+    if (!explicit_binary.empty()) ThrowBadInput("--colmap", "", what);
+    throw Error(ErrorKind::kExternalTool, what);
+  }
   info_.version = parsed.version;
   info_.banner = parsed.banner;
   info_.has_cuda = parsed.has_cuda;

@@ -4,6 +4,7 @@
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/reconstruction.hpp"
+#include "metricsfm/pipeline/artifacts.hpp"
 
 namespace fs = std::filesystem;
 
@@ -20,6 +21,11 @@ EvalOptions WithWorkspaceModel(const EvalOptions& o, const Workspace& ws) {
     ThrowBadInput(metric_dir.string(), "",
                   "no metric model to evaluate: neither fused.ply nor a COLMAP model (run 'metricsfm scale' first, or give --model/--cloud)");
   if (r.out.empty()) r.out = ws.eval();
+  if (r.model_dir == metric_dir && fs::exists(ws.ingest_list())) {
+    const IngestList list = ReadIngestList(ws.ingest_list());
+    for (std::size_t i = 0; i < list.image_files.size(); ++i)
+      if (list.image_files[i] != list.image_names[i]) r.image_names[list.image_files[i]] = list.image_names[i];
+  }
   return r;
 }
 

@@ -11,9 +11,10 @@ namespace metricsfm {
 void WriteIngestList(const fs::path& file, const IngestResult& in, const fs::path& folder) {
   ordered_json j;
   j["folder"] = fs::absolute(folder).string();
+  j["image_folder"] = "image_links";
   j["images"] = ordered_json::array();
   for (const auto& im : in.images)
-    j["images"].push_back({{"name", im.name}, {"width", im.width}, {"height", im.height}, {"camera", im.camera},
+    j["images"].push_back({{"name", im.name}, {"file", im.file}, {"width", im.width}, {"height", im.height}, {"camera", im.camera},
                            {"make", im.make}, {"model", im.model}, {"orientation", im.orientation},
                            {"focal_px", im.focal_px}, {"focal_from_exif", im.focal_from_exif}});
   j["cameras"] = ordered_json::array();
@@ -30,8 +31,13 @@ IngestList ReadIngestList(const fs::path& file) {
     ThrowBadInput(file.string(), "", "no \"folder\" entry: run the sparse stage again");
   IngestList list;
   list.folder = j["folder"].get<std::string>();
+  list.staged = j.value("image_folder", "") == "image_links";
   if (j.contains("images") && j["images"].is_array())
-    for (const auto& im : j["images"]) list.image_names.push_back(im.is_object() ? im.value("name", "") : "");
+    for (const auto& im : j["images"]) {
+      const std::string name = im.is_object() ? im.value("name", "") : "";
+      list.image_names.push_back(name);
+      list.image_files.push_back(im.is_object() ? im.value("file", name) : "");
+    }
   return list;
 }
 

@@ -11,6 +11,7 @@
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/database.hpp"
 #include "metricsfm/io/reconstruction.hpp"
+#include "metricsfm/progress.hpp"
 #include "metricsfm/pipeline/artifacts.hpp"
 #include "metricsfm/pipeline/colmap_runner.hpp"
 #include "metricsfm/stopwatch.hpp"
@@ -73,7 +74,8 @@ std::string IngestFingerprint(const IngestResult& in, const fs::path& folder) {
   for (const auto& im : in.images) {
     std::error_code ec;
     const auto t = fs::last_write_time(im.path, ec).time_since_epoch().count();
-    s += "|" + im.name + ":" + std::to_string(im.width) + "x" + std::to_string(im.height) + "@" + std::to_string(t);
+    // The safe name enters only where it differs, so workspaces from before safe names resume.
+    s += "|" + im.name + (im.file == im.name ? "" : ">" + im.file) + ":" + std::to_string(im.width) + "x" + std::to_string(im.height) + "@" + std::to_string(t);
   }
   return Fingerprint(s);
 }
@@ -116,6 +118,37 @@ void ApplyKnownCalibration(const SparseOptions& opt, IngestResult& in) {
   }
 }
 
+bool ImagesStaged(const Workspace& ws, const IngestResult& in) {
+  for (const auto& im : in.images)
+    if (!fs::exists(ws.images() / im.file)) return false;
+  return true;
+}
+
+// WS/image_links: every kept image under its safe name (a link, or a decoded copy of a HEIF file),
+// built aside and renamed into place, so a killed run never leaves a partial folder that looks whole.
+void StageImages(const SparseRun& run, const IngestResult& in, const fs::path& images_dir) {
+  std::error_code ec;
+  const fs::path user = fs::weakly_canonical(images_dir, ec), ours = fs::weakly_canonical(run.ws.images(), ec);
+  for (const fs::path& f : {run.ws.images(), run.ws.images_tmp()})
+    if (fs::weakly_canonical(f, ec) == user || std::mismatch(ours.begin(), ours.end(), user.begin(), user.end()).first == ours.end())
+      ThrowBadInput(images_dir.string(), "", "is the workspace's own " + f.filename().string() + " folder: give the folder of your photos");
+  const fs::path tmp = run.ws.images_tmp();
+  TempFiles temp({tmp});
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  Progress progress("ingest: staging images", in.images.size());
+  ParallelFor(in.images.size(), run.threads, [&](std::size_t begin, std::size_t end, int) {
+    for (std::size_t i = begin; i < end; ++i) {
+      StageImage(in.images[i], tmp);
+      progress.Advance();
+    }
+  }, 1);
+  progress.Finish();
+  fs::remove_all(run.ws.images());
+  fs::rename(tmp, run.ws.images());
+  temp.Commit();
+}
+
 // The images of the folder, validated against the workspace; WS/ingest.json when they changed.
 std::string RunIngest(SparseRun& run, const fs::path& images_dir, IngestResult& in) {
   const Stopwatch clock;
@@ -127,10 +160,15 @@ std::string RunIngest(SparseRun& run, const fs::path& images_dir, IngestResult& 
   run.summary.warnings = in.warnings;
   const std::string fp = IngestFingerprint(in, images_dir);
   if (!run.opt.force && run.ws.StageDone("ingest", fp)) {
+    if (!ImagesStaged(run.ws, in)) {  // a workspace from before WS/image_links, or one whose folder was removed
+      StageImages(run, in, images_dir);
+      WriteIngestList(run.ws.ingest_list(), in, images_dir);
+    }
     run.summary.stages_skipped.push_back("ingest");
     return fp;
   }
   run.ws.ClearStage("ingest");
+  StageImages(run, in, images_dir);
   WriteIngestList(run.ws.ingest_list(), in, images_dir);
   run.ws.RecordStage("ingest", {{"seconds", clock.Seconds()}, {"images", static_cast<double>(in.images.size())},
                                 {"cameras", static_cast<double>(in.cameras.size())},
@@ -175,9 +213,9 @@ std::string RunFeatures(SparseRun& run, const IngestResult& in, const std::strin
     std::vector<FeatureJob> jobs;
     for (const auto& im : in.images) {
       DatabaseImage dbi;
-      dbi.name = im.name;
+      dbi.name = im.file;
       dbi.camera_id = im.camera;
-      jobs.push_back({db.WriteImage(dbi), im.path});
+      jobs.push_back({db.WriteImage(dbi), run.ws.images() / im.file});
     }
     db.Commit();
     FeatureOptions fo = run.opt.features;
@@ -218,7 +256,7 @@ SparseSummary RunSparse(const SparseOptions& opt, Workspace& ws) {
   const std::string fp_ingest = RunIngest(run, images_dir, in);
   const std::string fp_features = RunFeatures(run, in, fp_ingest);
   const std::string fp_matching = RunMatching(run, in, fp_features);
-  const Reconstruction model = RunMapping(run, in, images_dir, fp_matching);
+  const Reconstruction model = RunMapping(run, in, ws.images(), fp_matching);
   run.summary.registered = model.images.size();
   run.summary.points = model.points3D.size();
   run.summary.mean_reprojection_error = model.MeanReprojectionError();

@@ -16,7 +16,7 @@ namespace metricsfm {
 
 const std::vector<std::string>& PipelineStages() {
   static const std::vector<std::string> stages = {"video", "ingest", "features", "matching", "mapping",
-                                                  "dense", "align",  "scale",    "evaluate"};
+                                                  "dense", "align",  "scale",    "measure", "evaluate"};
   return stages;
 }
 
@@ -119,7 +119,8 @@ void Workspace::SetWarnings(const std::string& stage, const std::vector<std::str
 
 fs::path Workspace::ImageFolder() const {
   if (!fs::exists(ingest_list())) return {};
-  return ReadIngestList(ingest_list()).folder;
+  const IngestList list = ReadIngestList(ingest_list());
+  return list.staged ? images() : list.folder;
 }
 
 }  // namespace metricsfm

@@ -17,3 +17,19 @@ set_tests_properties(cli_demo_cleanup PROPERTIES FIXTURES_CLEANUP "cli_demo;cli_
 
 metricsfm_add_test(test_hardening SOURCES test_hardening.cpp)
 add_dependencies(test_hardening metricsfm)
+
+# HEIC/HEVC twins and odd file names: they reuse the fixture's demo scene and its JPEG run.
+metricsfm_add_test(test_input_files SOURCES test_input_files.cpp DEPS metricsfm_ingest nlohmann_json::nlohmann_json
+                   PROPERTIES FIXTURES_REQUIRED cli_demo ENVIRONMENT METRICSFM_CLI_SHARED=${demo_dir} TIMEOUT 1800)
+add_dependencies(test_input_files metricsfm)
+
+# SIGKILL during the dense stereo, then resume: compared with the fixture's uninterrupted run.
+metricsfm_add_test(test_resume SOURCES test_resume.cpp
+                   PROPERTIES FIXTURES_REQUIRED cli_demo ENVIRONMENT METRICSFM_CLI_SHARED=${demo_dir} TIMEOUT 1800)
+add_dependencies(test_resume metricsfm)
+
+# The CLI fuzzer (bench/fuzz_cli.cpp), 500 vectors: any signal, stray exit code or multi-line
+# error fails the test (bench/fuzz.sh cli runs 10,000).
+add_test(NAME CliFuzz.FiveHundredArgumentVectors
+         COMMAND fuzz_cli --runs 500 --seed 7 --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz_cli)
+set_tests_properties(CliFuzz.FiveHundredArgumentVectors PROPERTIES TIMEOUT 600)

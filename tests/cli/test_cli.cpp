@@ -105,10 +105,10 @@ TEST(Cli, CorruptModelIsBadInput) {
   EXPECT_NE(r.out.find("cameras.bin (byte 0): file ends in the middle of the camera count"), std::string::npos) << r.out;
 }
 
-TEST(Cli, MissingColmapIsAnExternalToolError) {
+TEST(Cli, MissingColmapIsBadInputOfTheFlag) {
   const auto r = RunCli({"info", "--colmap", "/nonexistent/colmap"});
-  EXPECT_EQ(r.rc, ExitCode(ErrorKind::kExternalTool));
-  EXPECT_NE(r.out.find("/nonexistent/colmap"), std::string::npos);
+  EXPECT_EQ(r.rc, ExitCode(ErrorKind::kBadInput));
+  EXPECT_NE(r.out.find("--colmap: /nonexistent/colmap"), std::string::npos) << r.out;
 }
 
 // Issue #6: a scene without furniture is refused with its own exit code, and the aligned model

@@ -142,6 +142,49 @@ TEST(CliUsage, RunThenEvaluateAGeneratedRoom) {
   EXPECT_TRUE(fs::is_regular_file(dir / "eval" / "report.html"));
 }
 
+// metricsfm measure --workspace ws/: run wrote room.json; the room's truth (synth's truth.json)
+// lies in every interval, and the figures are within 3 % (the demo's scale error is -0.86 %).
+TEST(CliUsage, MeasureTheDemoRoom) {
+  METRICSFM_REQUIRE_DEMO(demo);
+  EXPECT_NE(demo.run.out.find("measure: width "), std::string::npos) << demo.run.out;
+  // A copy of what measure reads, so that this test writes nothing the others read.
+  test::TempDir dir;
+  const fs::path ws = dir / "ws";
+  for (const char* p : {".metricsfm-workspace", "report.json", "aligned/segments.json", "metric/segments.ply",
+                        "metric/transform.json", "metric/room.json", "state/measure.json"}) {
+    fs::create_directories((ws / p).parent_path());
+    fs::copy_file(demo.ws / p, ws / p);
+  }
+  const auto again = RunCli({"measure", "--workspace", ws.string()});
+  ASSERT_EQ(again.rc, 0) << again.out;
+  EXPECT_NE(again.out.find("(resumed)"), std::string::npos) << again.out;
+  const auto room = ReadJson(ws / "metric" / "room.json");
+  const auto truth = ReadJson(demo.scene / "truth.json")["room"];
+  const double tw = std::min(truth["width"].get<double>(), truth["depth"].get<double>());
+  const double tl = std::max(truth["width"].get<double>(), truth["depth"].get<double>());
+  const std::pair<const char*, double> figures[] = {{"width", tw}, {"length", tl},
+                                                    {"ceiling_height", truth["ceiling"].get<double>()}, {"floor_area", tw * tl}};
+  for (const auto& [key, t] : figures) {
+    const auto& f = room[key];
+    if (std::string(key) == "ceiling_height" && f["value"].is_null()) {  // the demo's cameras look down at the room
+      EXPECT_NE(f["basis"].get<std::string>().find("not seen"), std::string::npos) << f.dump();
+      continue;
+    }
+    ASSERT_TRUE(f["value"].is_number()) << key << ": " << f.dump();
+    const double v = f["value"].get<double>();
+    std::printf("demo room %s: %.3f [%.3f, %.3f] against %.3f (%+.2f %%)\n", key, v, f["lo95"].get<double>(),
+                f["hi95"].get<double>(), t, 100 * (v / t - 1));
+    EXPECT_LT(std::abs(v / t - 1), std::string(key) == "floor_area" ? 0.06 : 0.03) << key;
+    EXPECT_LE(f["lo95"].get<double>(), t) << key;
+    EXPECT_GE(f["hi95"].get<double>(), t) << key;
+  }
+  EXPECT_TRUE(room["outline_complete"].get<bool>());
+  EXPECT_EQ(room["walls"].size(), 4u);
+  const auto forced = RunCli({"measure", "--workspace", ws.string(), "--force", "--quiet"});
+  ASSERT_EQ(forced.rc, 0) << forced.out;
+  EXPECT_EQ(ReadJson(ws / "metric" / "room.json"), room) << "deterministic";
+}
+
 // metricsfm evaluate --workspace ws/ --reference scan.ply (no poses: the clouds are registered).
 TEST(CliUsage, EvaluateAgainstAScanOnly) {
   METRICSFM_REQUIRE_DEMO(demo);

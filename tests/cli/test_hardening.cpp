@@ -145,3 +145,19 @@ TEST(Hardening, ASecondWriterIsRefusedAtOnce) {
   const auto third = RunCli({"align", "--cloud", (scene / "scan.ply").string(), "-w", ws.string(), "--quiet"});
   EXPECT_EQ(third.rc, 0) << third.out;
 }
+
+// Two findings of the CLI fuzzer (docs/benchmarks.md): a path the system refuses escaped as an
+// internal error, and a --colmap naming no program was reported as the machine's fault.
+TEST(Hardening, PathsTheSystemRefusesAndAWrongColmapAreBadInput) {
+  test::TempDir tmp;
+  const std::string too_long = (tmp / std::string(300, 'a')).string();
+  const auto r = RunCli({"scale", "--model", too_long, "--quiet"});
+  EXPECT_EQ(r.rc, 3) << r.out;
+  EXPECT_TRUE(Has(r.out, "File name too long")) << r.out;
+  EXPECT_FALSE(Has(r.out, "internal error")) << r.out;
+  std::ofstream(tmp / "not-colmap") << "#!/bin/sh\n";
+  const auto c = RunCli({"info", "--colmap", (tmp / "not-colmap").string()});
+  EXPECT_EQ(c.rc, 3) << c.out;
+  EXPECT_TRUE(Has(c.out, "--colmap")) << c.out;
+  EXPECT_TRUE(Has(c.out, "is not an executable colmap program")) << c.out;
+}

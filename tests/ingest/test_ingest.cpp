@@ -74,7 +74,7 @@ TEST(Ingest, RecursiveNamesAreRelativePaths) {
 TEST(Ingest, BadFolders) {
   test::TempDir dir;
   EXPECT_NE(IngestError(dir / "missing").find("not a folder of images"), std::string::npos);
-  EXPECT_NE(IngestError(dir.path()).find("no images (JPEG, PNG or TIFF)"), std::string::npos);
+  EXPECT_NE(IngestError(dir.path()).find("no images (JPEG, PNG, TIFF or HEIC)"), std::string::npos);
   std::ofstream(dir / "a.jpg") << "not a jpeg";
   EXPECT_NE(IngestError(dir.path()).find("no readable image"), std::string::npos);
   Noise(dir / "b.png", 64, 48);

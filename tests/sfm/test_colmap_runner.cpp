@@ -80,14 +80,26 @@ TEST(ColmapBanner, ParsesVersionAndCuda) {
   EXPECT_TRUE(ParseColmapBanner("bash: colmap: not found").version.empty());
 }
 
+// A --colmap path is the user's input (bad input naming the flag); $METRICSFM_COLMAP and PATH are
+// the machine's setup (external tool).
 TEST(ColmapRunner, ExplicitBinaryThatDoesNotExist) {
   try {
     ColmapRunner r("/tmp", "/nonexistent/colmap");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kExternalTool);
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/colmap (from --colmap)"), std::string::npos) << e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
+    EXPECT_NE(std::string(e.what()).find("--colmap: /nonexistent/colmap is not an executable colmap program"),
+              std::string::npos) << e.what();
   }
+  ::setenv("METRICSFM_COLMAP", "/nonexistent/colmap", 1);
+  try {
+    ColmapRunner r("/tmp", "");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kExternalTool);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/colmap (from METRICSFM_COLMAP)"), std::string::npos) << e.what();
+  }
+  ::unsetenv("METRICSFM_COLMAP");
 }
 
 TEST(ColmapRunner, NotAColmapBinary) {
@@ -95,7 +107,7 @@ TEST(ColmapRunner, NotAColmapBinary) {
     ColmapRunner r("/tmp", "/bin/true");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kExternalTool);
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
     EXPECT_NE(std::string(e.what()).find("does not print a COLMAP version"), std::string::npos) << e.what();
   }
 }

@@ -1,6 +1,7 @@
 // The metricsfm program as the CLI tests run it.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -13,5 +14,9 @@ struct CliResult {
 
 // Runs the built metricsfm (METRICSFM_BINARY) with `args`.
 CliResult RunCli(std::vector<std::string> args);
+
+// Runs metricsfm with `args` (output discarded), polling `kill_when` every 20 ms: when it turns
+// true the process gets SIGKILL. True when it was killed, false when it ended first.
+bool RunCliKilledWhen(std::vector<std::string> args, const std::function<bool()>& kill_when);
 
 }  // namespace metricsfm::test

@@ -8,6 +8,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "metricsfm/error.hpp"
 
@@ -66,6 +67,18 @@ bool ColmapAvailable();
 // True when the environment variable CI is "true" (as CI services set it): there a missing tool is
 // a broken setup, not a reason to skip.
 bool RunningInCi();
+
+// True when `program` is found on PATH.
+bool ToolAvailable(const std::string& program);
+// Starts argv (argv[0] looked up on PATH) with stdout and stderr to /dev/null; its pid, or -1.
+pid_t SpawnQuietly(const std::vector<std::string>& argv);
+// Runs argv (argv[0] looked up on PATH) with its output discarded; its exit status, or -1 when it
+// could not start or ended by a signal.
+int RunTool(const std::vector<std::string>& argv);
+
+// Tests that need a Debian tool (heif-enc, ffmpeg): skipped with a message where it is missing,
+// failed under CI=true, where tools/setup.sh installed it.
+#define METRICSFM_REQUIRE_TOOL(program, package)                                                                 if (!::metricsfm::test::ToolAvailable(program)) {                                                                if (::metricsfm::test::RunningInCi()) FAIL() << program " not installed, and CI=true: run tools/setup.sh";     GTEST_SKIP() << program " not installed (Debian package " package "): run tools/setup.sh";                   }
 
 // The first n Strecha images (0000.jpg, ...) of `src` resized to `width` pixels, as PNG in `dst`:
 // the real photos at a size a test can reconstruct in seconds.

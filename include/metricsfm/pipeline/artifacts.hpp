@@ -10,6 +10,7 @@
 
 #include "metricsfm/align.hpp"
 #include "metricsfm/ingest.hpp"
+#include "metricsfm/measure.hpp"
 #include "metricsfm/refine.hpp"
 #include "metricsfm/segment.hpp"
 
@@ -17,8 +18,10 @@ namespace metricsfm {
 
 // ---------------------------------------------------------------- WS/ingest.json
 struct IngestList {
-  std::filesystem::path folder;          // absolute image folder the sparse stage read
-  std::vector<std::string> image_names;  // in ingest order
+  std::filesystem::path folder;          // absolute image folder the sparse stage read (the user's)
+  std::vector<std::string> image_names;  // the user's names, in ingest order
+  std::vector<std::string> image_files;  // their safe names in WS/image_links (COLMAP's names)
+  bool staged = false;                   // "image_folder": "image_links" (older workspaces: COLMAP read `folder`)
 };
 void WriteIngestList(const std::filesystem::path& file, const IngestResult& ingest, const std::filesystem::path& folder);
 IngestList ReadIngestList(const std::filesystem::path& file);
@@ -52,5 +55,10 @@ void WriteTransformJson(const std::filesystem::path& file, const MetricResult& r
 void WriteUndeterminedTransformJson(const std::filesystem::path& file, const std::string& reason,
                                     const Eigen::Matrix4d& input_to_aligned, const std::string& region);
 TransformRecord ReadTransformJson(const std::filesystem::path& file);
+
+// ---------------------------------------------------------------- WS/metric/room.json
+// docs/measure.md: width, length, ceiling_height, floor_area as {value, lo95, hi95, basis} (null
+// where unknown), walls, outline, the scale they rest on.
+void WriteRoomJson(const std::filesystem::path& file, const RoomMeasurements& room, double scale, double scale_sigma);
 
 }  // namespace metricsfm

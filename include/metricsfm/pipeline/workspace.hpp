@@ -27,6 +27,10 @@ class Workspace {
   // sparse
   std::filesystem::path ingest_list() const { return root_ / "ingest.json"; }
   std::filesystem::path frames() const { return root_ / "frames"; }
+  // The images under safe names (links, or decoded HEIF copies). Not "images": COLMAP projects
+  // keep the user's photos there, and this folder is replaced whole.
+  std::filesystem::path images() const { return root_ / "image_links"; }
+  std::filesystem::path images_tmp() const { return root_ / "image_links.tmp"; }
   std::filesystem::path database() const { return root_ / "database.db"; }
   std::filesystem::path database_tmp() const { return root_ / "database.db.new"; }
   std::filesystem::path sparse() const { return root_ / "sparse"; }
@@ -44,12 +48,15 @@ class Workspace {
   std::filesystem::path metric() const { return root_ / "metric"; }
   std::filesystem::path transform() const { return root_ / "metric" / "transform.json"; }
   std::filesystem::path unscaled() const { return root_ / "metric" / "unscaled"; }
+  // measure
+  std::filesystem::path room_json() const { return root_ / "metric" / "room.json"; }
   // evaluate
   std::filesystem::path eval() const { return root_ / "eval"; }
   std::filesystem::path eval_json() const { return root_ / "eval" / "eval.json"; }
 
-  // The image folder the sparse stage read (ingest.json "folder": the user's folder, or WS/frames
-  // for a video); empty when there is no ingest list. Throws kBadInput for an unreadable list.
+  // The image folder COLMAP reads: WS/image_links (the images under their safe names), or for a
+  // workspace written before those, ingest.json's "folder"; empty when there is no ingest list.
+  // Throws kBadInput for an unreadable list.
   std::filesystem::path ImageFolder() const;
 
   // Resume: a stage is done when WS/state/<stage>.json holds the same fingerprint (a digest of

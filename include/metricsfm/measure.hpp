@@ -1,0 +1,72 @@
+// Room measurements from a metric model (docs/measure.md): width and length (the two principal
+// spans of the floor, between the bounding walls), ceiling height, floor area, the walls and the
+// floor outline, each figure with a 95 % interval that combines the scale's uncertainty with the
+// geometric fit's own spread, and the basis it rests on.
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "metricsfm/options.hpp"
+#include "metricsfm/segment.hpp"
+
+namespace metricsfm {
+
+struct MeasureOptions {
+  // A wall reaches above every table, desk and sofa back; its lower part is often hidden behind
+  // them, and the cameras seldom see it up to the ceiling.
+  double min_wall_top_m = 1.2;      // a vertical segment whose top (95th percentile) is lower is furniture
+  double min_wall_height_m = 0.5;   // ... as is one spanning less height
+  double min_wall_length_m = 1.0;   // ... or one shorter along the floor (a shelf, a cabinet side)
+  double manhattan_tolerance_deg = 10.0;  // walls within this of the room's two axes bound it
+  double full_view_fraction = 0.8;  // a wall seen over this share of its side is "seen"; less: extrapolated
+  double floor_support_m = 0.3;     // a bounding wall needs floor points within this of it (not a wall seen
+                                    // through a doorway)
+
+  void Check() const;               // kUsage naming the option
+  OptionList ToList() const;
+};
+
+// One figure in metres (m2 for areas). hi95 is NaN for a lower bound (a room not fully seen).
+struct Measurement {
+  double value = std::numeric_limits<double>::quiet_NaN();
+  double lo95 = std::numeric_limits<double>::quiet_NaN();
+  double hi95 = std::numeric_limits<double>::quiet_NaN();
+  std::string basis;                // what it rests on, or why it is missing
+  bool known() const { return value == value; }
+};
+
+struct WallMeasure {
+  int segment = -1;                 // its segment id
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();  // horizontal, pointing into the room
+  double offset = 0;                // normal . (x, y) = offset on the wall plane (metres)
+  double length = 0;                // the side of the outline it bounds
+  double seen_length = 0;           // how far along it its points reach
+  double seen_fraction = 0;
+  double rms = 0;                   // the points' distance from the plane
+  bool seen = false;                // seen over full_view_fraction of its side
+};
+
+struct RoomMeasurements {
+  Measurement width, length;        // shorter and longer principal span
+  Measurement ceiling_height, floor_area;
+  std::vector<WallMeasure> walls;   // the bounding walls found, in outline order
+  std::vector<Eigen::Vector2d> outline;  // floor polygon, counter-clockwise, metric frame (metres)
+  bool outline_complete = false;    // all four sides from walls (else the part seen)
+  double axis_deg = 0;              // the room's first axis, degrees from the model's x axis
+  std::vector<std::string> warnings;
+};
+
+struct RoomInputs {
+  std::vector<Eigen::Vector3f> points;  // metric frame: z up, floor at z = 0, metres
+  std::vector<int> labels;              // segment id per point, -1 for none
+  std::vector<PlaneSegment> segments;   // their classes (kind, is_floor, is_ceiling), by id
+  double scale_rel_sigma = 0;           // the scale's sigma over the scale
+};
+
+// Throws kBadInput when the labels do not match the points.
+RoomMeasurements MeasureRoom(const RoomInputs& inputs, const MeasureOptions& options = {});
+
+}  // namespace metricsfm

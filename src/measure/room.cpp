@@ -1,0 +1,352 @@
+// Room measurements: walls are the tall vertical segments; the room's two axes come from their
+// normals (a circular mean of four times their angle, so that perpendicular walls agree); along
+// each axis the bounding walls are the outermost ones that the floor reaches (a wall seen through
+// a doorway lies beyond the floor and is passed over). A side without a wall falls back on the
+// floor's extent, which only bounds the room from below.
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "metricsfm/error.hpp"
+#include "metricsfm/geometry/plane_analysis.hpp"
+#include "metricsfm/measure.hpp"
+
+namespace metricsfm {
+namespace {
+
+constexpr double kZ95 = 1.959964;
+constexpr double kPi = 3.14159265358979323846;
+
+struct WallFit {
+  int segment = -1;
+  Eigen::Vector2d normal, tangent, centre;
+  double rms = 0, t_lo = 0, t_hi = 0, weight = 0;
+};
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+// The kStray-th smallest (or largest) value: the extreme of a cloud's points but for a few strays.
+constexpr std::size_t kStray = 20;
+double Extreme(std::vector<double> v, bool largest) {
+  const std::size_t k = std::min(kStray, v.size() - 1);
+  const auto nth = largest ? v.end() - 1 - static_cast<std::ptrdiff_t>(k) : v.begin() + static_cast<std::ptrdiff_t>(k);
+  std::nth_element(v.begin(), nth, v.end());
+  return *nth;
+}
+
+std::string Format(const char* fmt, double a, double b = 0, double c = 0) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+std::optional<WallFit> FitWall(const std::vector<Eigen::Vector3d>& pts, int id, const MeasureOptions& o) {
+  if (pts.size() < 20) return std::nullopt;
+  std::vector<double> z;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : pts) {
+    z.push_back(p.z());
+    mean += p.head<2>();
+  }
+  const double top = Quantile(z, 0.95);
+  if (top < o.min_wall_top_m || top - Quantile(z, 0.05) < o.min_wall_height_m) return std::nullopt;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& p : pts) cov += (p.head<2>() - mean) * (p.head<2>() - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  WallFit w;
+  w.segment = id;
+  w.normal = eig.eigenvectors().col(0);
+  w.tangent = eig.eigenvectors().col(1);
+  w.centre = mean;
+  std::vector<double> along;
+  double ss = 0;
+  for (const auto& p : pts) {
+    const Eigen::Vector2d d = p.head<2>() - mean;
+    ss += std::pow(w.normal.dot(d), 2);
+    along.push_back(w.tangent.dot(d));
+  }
+  w.rms = std::sqrt(ss / static_cast<double>(pts.size()));
+  w.t_lo = Quantile(along, 0.02);
+  w.t_hi = Quantile(along, 0.98);
+  if (w.t_hi - w.t_lo < o.min_wall_length_m) return std::nullopt;
+  w.weight = (w.t_hi - w.t_lo) * static_cast<double>(pts.size());
+  return w;
+}
+
+// The room's first axis: walls' normals folded onto one quarter turn.
+double AxisAngle(const std::vector<WallFit>& walls) {
+  double s = 0, c = 0;
+  for (const auto& w : walls) {
+    const double phi = std::atan2(w.normal.y(), w.normal.x());
+    s += w.weight * std::sin(4 * phi);
+    c += w.weight * std::cos(4 * phi);
+  }
+  double theta = std::atan2(s, c) / 4;
+  if (theta < 0) theta += kPi / 2;
+  return theta;
+}
+
+// The room along one axis: its two bounding walls where found, else the floor's extent.
+struct Span {
+  std::optional<WallFit> low, high;
+  double lo = 0, hi = 0;  // offsets along the axis
+  bool known = false;
+  // How far the floor reaches beyond a bounding wall (past floor_support_m): the model contradicts
+  // itself (a drifted reconstruction doubles walls and floors) by that much, and the span's error
+  // is at least that.
+  double overshoot = 0;
+};
+
+// `content_along`: the room's other points (floor, furniture, everything but the walls) along the
+// axis; a bounding wall stands within floor_support_m of them. Furniture against a wall hides the
+// floor there but supports the wall; a wall seen through a doorway has nothing of the room near it.
+Span FindSpan(const Eigen::Vector2d& axis, const std::vector<WallFit>& walls, const std::vector<double>& floor_along,
+              const std::vector<double>& content_along, const MeasureOptions& o) {
+  const double cos_tol = std::cos(o.manhattan_tolerance_deg * kPi / 180);
+  std::vector<std::pair<double, const WallFit*>> candidates;
+  for (const auto& w : walls)
+    if (std::abs(w.normal.dot(axis)) >= cos_tol) candidates.emplace_back(axis.dot(w.centre), &w);
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Extremes that ignore a few stray points: the floor near a wall is often hidden behind furniture,
+  // so a percentile of the points would end well short of the wall.
+  const bool content = content_along.size() >= 2 * kStray, floor = floor_along.size() >= 2 * kStray;
+  const double c_lo = content ? Extreme(content_along, false) : 0, c_hi = content ? Extreme(content_along, true) : 0;
+  Span s;
+  for (const auto& [off, w] : candidates)
+    if (!content || off >= c_lo - o.floor_support_m) {
+      s.low = *w;
+      s.lo = off;
+      break;
+    }
+  for (auto it = candidates.rbegin(); it != candidates.rend(); ++it) {
+    if (s.low && it->first < s.lo + 2 * o.min_wall_length_m) break;  // the same wall, or its near twin
+    if (!content || it->first <= c_hi + o.floor_support_m) {
+      s.high = *it->second;
+      s.hi = it->first;
+      break;
+    }
+  }
+  if (s.low && !s.high && floor && s.lo > Quantile(floor_along, 0.5)) {  // the one wall found bounds the high side
+    s.high = s.low;
+    s.hi = s.lo;
+    s.low.reset();
+  }
+  if (floor) {
+    const double f_lo = Extreme(floor_along, false), f_hi = Extreme(floor_along, true);
+    if (s.low) s.overshoot = std::max(s.overshoot, s.lo - f_lo - o.floor_support_m);
+    if (s.high) s.overshoot = std::max(s.overshoot, f_hi - s.hi - o.floor_support_m);
+  }
+  if (!s.low) s.lo = floor ? Extreme(floor_along, false) : 0;
+  if (!s.high) s.hi = floor ? Extreme(floor_along, true) : 0;
+  s.known = (s.low || floor) && (s.high || floor) && s.hi > s.lo;
+  return s;
+}
+
+Measurement SpanMeasurement(const Span& s, double rel_sigma, const char* axis_name) {
+  Measurement m;
+  if (!s.known) {
+    m.basis = std::string("unknown: neither bounding walls nor floor along the ") + axis_name;
+    return m;
+  }
+  m.value = s.hi - s.lo;
+  const double geo = std::sqrt(std::pow(s.low ? s.low->rms : 0, 2) + std::pow(s.high ? s.high->rms : 0, 2) +
+                               s.overshoot * s.overshoot);
+  const double sigma = std::hypot(m.value * rel_sigma, geo);
+  m.lo95 = m.value - kZ95 * sigma;
+  if (s.low && s.high) {
+    m.hi95 = m.value + kZ95 * sigma;
+    m.basis = "between two walls (segments " + std::to_string(s.low->segment) + " and " + std::to_string(s.high->segment) + ")";
+    if (s.overshoot > 0) m.basis += Format("; the floor reaches %.2f m past a wall, which widens the interval", s.overshoot + 0);
+  } else {
+    m.basis = std::string("at least: the floor's extent, ") + (s.low || s.high ? "a bounding wall" : "both bounding walls") +
+              " not seen";
+  }
+  return m;
+}
+
+}  // namespace
+
+namespace {
+
+Measurement CeilingHeight(const std::vector<double>& ceiling_z, const std::vector<double>& floor_z, double rel_sigma) {
+  Measurement m;
+  if (ceiling_z.size() < 20) {
+    m.basis = "unknown: the ceiling was not seen (no ceiling segment)";
+    return m;
+  }
+  m.value = Quantile(ceiling_z, 0.5);
+  auto rms = [](const std::vector<double>& v, double centre) {
+    double ss = 0;
+    for (double z : v) ss += (z - centre) * (z - centre);
+    return v.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(v.size()));
+  };
+  const double sigma = std::hypot(m.value * rel_sigma, std::hypot(rms(ceiling_z, m.value), rms(floor_z, 0.0)));
+  m.lo95 = m.value - kZ95 * sigma;
+  m.hi95 = m.value + kZ95 * sigma;
+  m.basis = "ceiling plane above the floor (" + std::to_string(ceiling_z.size()) + " points)";
+  return m;
+}
+
+Measurement FloorArea(const Span& a, const Span& b, const std::vector<Eigen::Vector2d>& floor_xy, double rel_sigma) {
+  Measurement m;
+  if (a.low && a.high && b.low && b.high) {
+    const double la = a.hi - a.lo, lb = b.hi - b.lo;
+    m.value = la * lb;
+    const double ea2 = std::pow(a.low->rms, 2) + std::pow(a.high->rms, 2) + a.overshoot * a.overshoot;
+    const double eb2 = std::pow(b.low->rms, 2) + std::pow(b.high->rms, 2) + b.overshoot * b.overshoot;
+    const double rel = std::sqrt(std::pow(2 * rel_sigma, 2) + ea2 / (la * la) + eb2 / (lb * lb));
+    m.lo95 = m.value * (1 - kZ95 * rel);
+    m.hi95 = m.value * (1 + kZ95 * rel);
+    m.basis = "the rectangle of the four bounding walls";
+  } else if (floor_xy.size() >= 20) {
+    m.value = geometry::ConvexHullArea(floor_xy);
+    m.lo95 = m.value * (1 - kZ95 * 2 * rel_sigma);
+    m.basis = "at least: the convex hull of the floor seen (walls missing)";
+  } else {
+    m.basis = "unknown: no floor and no bounding walls";
+  }
+  return m;
+}
+
+// The outline's corners and the walls along its sides, counter-clockwise.
+void Outline(const Span& sa, const Span& sb, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const MeasureOptions& o,
+             RoomMeasurements& r) {
+  if (sa.known && sb.known) {
+    auto corner = [&](double ua, double ub) { return Eigen::Vector2d(ua * a + ub * b); };
+    r.outline = {corner(sa.lo, sb.lo), corner(sa.hi, sb.lo), corner(sa.hi, sb.hi), corner(sa.lo, sb.hi)};
+    r.outline_complete = sa.low && sa.high && sb.low && sb.high;
+  }
+  // A side's length is the other axis's span; unknown, the wall counts as seen over what it shows.
+  const double side_a = sb.known ? sb.hi - sb.lo : 0, side_b = sa.known ? sa.hi - sa.lo : 0;
+  const struct {
+    const std::optional<WallFit>& fit;
+    Eigen::Vector2d inward;
+    double offset, side;
+  } sides[] = {{sb.low, b, sb.lo, side_b}, {sa.high, -a, -sa.hi, side_a}, {sb.high, -b, -sb.hi, side_b},
+               {sa.low, a, sa.lo, side_a}};
+  for (const auto& s : sides) {
+    if (!s.fit) continue;
+    WallMeasure w;
+    w.segment = s.fit->segment;
+    w.normal = s.inward;
+    w.offset = s.offset;
+    w.seen_length = s.fit->t_hi - s.fit->t_lo;
+    w.length = s.side > 0 ? s.side : w.seen_length;
+    w.seen_fraction = std::min(1.0, w.seen_length / w.length);
+    w.rms = s.fit->rms;
+    w.seen = w.seen_fraction >= o.full_view_fraction;
+    r.walls.push_back(w);
+  }
+}
+
+// "seen over 92 % and 85 % of their length", or which corner is extrapolated.
+void AddWallViews(const RoomMeasurements& r, const Span& s, Measurement& m) {
+  if (!s.low || !s.high) return;
+  std::vector<double> fractions;
+  for (const auto& w : r.walls)
+    if (w.segment == s.low->segment || w.segment == s.high->segment) fractions.push_back(w.seen_fraction * 100);
+  if (fractions.size() != 2) return;
+  const bool both = fractions[0] >= 80 && fractions[1] >= 80;
+  m.basis += Format(both ? ", seen over %.0f %% and %.0f %% of their length" :
+                           ", seen over %.0f %% and %.0f %% of their length: a corner is extrapolated",
+                    fractions[0], fractions[1]);
+}
+
+}  // namespace
+
+RoomMeasurements MeasureRoom(const RoomInputs& in, const MeasureOptions& o) {
+  o.Check();
+  if (in.labels.size() != in.points.size())
+    ThrowBadInput("room inputs", "", std::to_string(in.labels.size()) + " labels for " + std::to_string(in.points.size()) + " points");
+  std::vector<std::vector<Eigen::Vector3d>> by_segment(in.segments.size());
+  std::vector<Eigen::Vector2d> floor_xy, content_xy;
+  std::vector<double> floor_z, ceiling_z;
+  for (std::size_t i = 0; i < in.points.size(); ++i) {
+    const int l = in.labels[i];
+    if (l < 0 || static_cast<std::size_t>(l) >= in.segments.size()) continue;
+    const Eigen::Vector3d p = in.points[i].cast<double>();
+    const PlaneSegment& seg = in.segments[static_cast<std::size_t>(l)];
+    if (seg.is_floor) {
+      floor_xy.push_back(p.head<2>());
+      floor_z.push_back(p.z());
+    } else if (seg.is_ceiling) {
+      ceiling_z.push_back(p.z());
+    } else if (seg.kind == SegmentClass::kVertical) {
+      by_segment[static_cast<std::size_t>(l)].push_back(p);
+    } else {
+      content_xy.push_back(p.head<2>());
+    }
+  }
+  std::vector<WallFit> walls;
+  for (std::size_t s = 0; s < by_segment.size(); ++s) {
+    if (auto w = FitWall(by_segment[s], static_cast<int>(s), o)) walls.push_back(*w);
+    else for (const auto& p : by_segment[s]) content_xy.push_back(p.head<2>());  // furniture
+  }
+  content_xy.insert(content_xy.end(), floor_xy.begin(), floor_xy.end());
+
+  RoomMeasurements r;
+  const double theta = walls.empty() ? 0.0 : AxisAngle(walls);
+  r.axis_deg = theta * 180 / kPi;
+  const Eigen::Vector2d a(std::cos(theta), std::sin(theta)), b(-std::sin(theta), std::cos(theta));
+  std::vector<double> floor_a, floor_b, content_a, content_b;
+  for (const auto& p : floor_xy) {
+    floor_a.push_back(a.dot(p));
+    floor_b.push_back(b.dot(p));
+  }
+  for (const auto& p : content_xy) {
+    content_a.push_back(a.dot(p));
+    content_b.push_back(b.dot(p));
+  }
+  const Span sa = FindSpan(a, walls, floor_a, content_a, o), sb = FindSpan(b, walls, floor_b, content_b, o);
+  Measurement ma = SpanMeasurement(sa, in.scale_rel_sigma, "first axis");
+  Measurement mb = SpanMeasurement(sb, in.scale_rel_sigma, "second axis");
+  Outline(sa, sb, a, b, o, r);
+  AddWallViews(r, sa, ma);
+  AddWallViews(r, sb, mb);
+  const bool a_shorter = !mb.known() || (ma.known() && ma.value <= mb.value);
+  r.width = a_shorter ? ma : mb;
+  r.length = a_shorter ? mb : ma;
+  r.ceiling_height = CeilingHeight(ceiling_z, floor_z, in.scale_rel_sigma);
+  r.floor_area = FloorArea(sa, sb, floor_xy, in.scale_rel_sigma);
+  if (walls.empty())
+    r.warnings.push_back("no walls found (vertical segments reaching " +
+                         Format("%.1f m, spanning %.1f m of height and %.1f m along the floor", o.min_wall_top_m,
+                                o.min_wall_height_m, o.min_wall_length_m) + ")");
+  if (std::max(sa.overshoot, sb.overshoot) > 0)
+    r.warnings.push_back(Format("the floor reaches %.2f m past a bounding wall: the model contradicts itself (a drifted "
+                                "reconstruction?), and the intervals are widened by that much",
+                                std::max(sa.overshoot, sb.overshoot)));
+  if (!r.outline_complete && !r.outline.empty())
+    r.warnings.push_back("the outline is the part seen: not every side of the room has a wall");
+  return r;
+}
+
+void MeasureOptions::Check() const {
+  CheckPositive("MeasureOptions.min_wall_top_m", min_wall_top_m);
+  CheckPositive("MeasureOptions.min_wall_height_m", min_wall_height_m);
+  CheckPositive("MeasureOptions.min_wall_length_m", min_wall_length_m);
+  CheckRange("MeasureOptions.manhattan_tolerance_deg", manhattan_tolerance_deg, 0.1, 44.9);
+  CheckRange("MeasureOptions.full_view_fraction", full_view_fraction, 0.01, 1.0);
+  CheckNonNegative("MeasureOptions.floor_support_m", floor_support_m);
+}
+
+OptionList MeasureOptions::ToList() const {
+  return OptionList()
+      .Add("min_wall_top_m", min_wall_top_m)
+      .Add("min_wall_height_m", min_wall_height_m)
+      .Add("min_wall_length_m", min_wall_length_m)
+      .Add("manhattan_tolerance_deg", manhattan_tolerance_deg)
+      .Add("full_view_fraction", full_view_fraction)
+      .Add("floor_support_m", floor_support_m);
+}
+
+}  // namespace metricsfm

@@ -1,0 +1,161 @@
+// Room measurements on labelled clouds of known rooms: a box turned about the vertical, with
+// furniture, sensor noise, a wall seen through a doorway, a missing wall, a wall seen in part.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "metricsfm/error.hpp"
+#include "metricsfm/measure.hpp"
+
+using namespace metricsfm;
+
+namespace {
+
+struct RoomBuilder {
+  double yaw = 0;  // radians about z
+  Eigen::Vector2d origin{0.7, -1.3};
+  std::mt19937 rng{11};
+  RoomInputs in;
+
+  int AddSegment(SegmentClass kind, bool floor = false, bool ceiling = false) {
+    PlaneSegment s;
+    s.id = static_cast<int>(in.segments.size());
+    s.kind = kind;
+    s.is_floor = floor;
+    s.is_ceiling = ceiling;
+    in.segments.push_back(s);
+    return s.id;
+  }
+  // Room coordinates (u along the first wall, v across, z up) to the model's frame, 1 cm noise.
+  void Add(int label, double u, double v, double z) {
+    std::normal_distribution<double> noise(0, 0.01);
+    const Eigen::Vector2d p = origin + Eigen::Vector2d(std::cos(yaw) * u - std::sin(yaw) * v, std::sin(yaw) * u + std::cos(yaw) * v);
+    in.points.emplace_back(static_cast<float>(p.x() + noise(rng)), static_cast<float>(p.y() + noise(rng)),
+                           static_cast<float>(z + noise(rng)));
+    in.labels.push_back(label);
+  }
+  void Horizontal(int label, double u0, double u1, double v0, double v1, double z) {
+    for (double u = u0; u <= u1; u += 0.05)
+      for (double v = v0; v <= v1; v += 0.05) Add(label, u, v, z);
+  }
+  // A vertical rectangle from (u0, v0) to (u1, v1) on the floor, z0 to z1.
+  void Vertical(int label, double u0, double v0, double u1, double v1, double z0, double z1) {
+    const double len = std::hypot(u1 - u0, v1 - v0);
+    for (double t = 0; t <= len; t += 0.05)
+      for (double z = z0; z <= z1; z += 0.05) Add(label, u0 + (u1 - u0) * t / len, v0 + (v1 - v0) * t / len, z);
+  }
+};
+
+// A W x L x H box room: floor, ceiling, four walls (which ones: `walls`), a wardrobe side and a table.
+RoomBuilder BoxRoom(double w, double l, double h, double yaw, const std::vector<bool>& walls = {true, true, true, true},
+                    bool ceiling = true) {
+  RoomBuilder b;
+  b.yaw = yaw;
+  b.Horizontal(b.AddSegment(SegmentClass::kHorizontal, true), 0, w, 0, l, 0);
+  if (ceiling) b.Horizontal(b.AddSegment(SegmentClass::kHorizontal, false, true), 0, w, 0, l, h);
+  if (walls[0]) b.Vertical(b.AddSegment(SegmentClass::kVertical), 0, 0, w, 0, 0, h);  // v = 0
+  if (walls[1]) b.Vertical(b.AddSegment(SegmentClass::kVertical), w, 0, w, l, 0, h);  // u = w
+  if (walls[2]) b.Vertical(b.AddSegment(SegmentClass::kVertical), w, l, 0, l, 0, h);  // v = l
+  if (walls[3]) b.Vertical(b.AddSegment(SegmentClass::kVertical), 0, l, 0, 0, 0, h);  // u = 0
+  b.Vertical(b.AddSegment(SegmentClass::kVertical), 1.0, 1.0, 1.6, 1.0, 0, 1.9);      // a wardrobe's side
+  b.Horizontal(b.AddSegment(SegmentClass::kHorizontal), 2.0, 3.0, 2.0, 2.8, 0.74);    // a table top
+  b.in.scale_rel_sigma = 0.02;
+  return b;
+}
+
+void ExpectCovers(const Measurement& m, double truth, double tol) {
+  ASSERT_TRUE(m.known()) << m.basis;
+  EXPECT_NEAR(m.value, truth, tol) << m.basis;
+  EXPECT_LE(m.lo95, truth) << m.basis;
+  EXPECT_GE(m.hi95, truth) << m.basis;
+}
+
+}  // namespace
+
+TEST(MeasureRoom, ABoxTurnedAboutTheVerticalWithFurniture) {
+  for (double yaw_deg : {0.0, 30.0, 77.0}) {
+    SCOPED_TRACE(yaw_deg);
+    const RoomBuilder b = BoxRoom(4.0, 5.5, 2.6, yaw_deg * M_PI / 180);
+    const RoomMeasurements r = MeasureRoom(b.in);
+    ExpectCovers(r.width, 4.0, 0.03);
+    ExpectCovers(r.length, 5.5, 0.03);
+    ExpectCovers(r.ceiling_height, 2.6, 0.02);
+    ExpectCovers(r.floor_area, 22.0, 0.25);
+    // The interval is the scale's 2 % (95 %: +-3.9 %) with the walls' 1 cm: neither more nor less.
+    EXPECT_NEAR((r.length.hi95 - r.length.lo95) / 2, 1.96 * std::hypot(5.5 * 0.02, std::sqrt(2) * 0.01), 0.01);
+    EXPECT_TRUE(r.outline_complete);
+    ASSERT_EQ(r.outline.size(), 4u);
+    ASSERT_EQ(r.walls.size(), 4u);
+    for (const auto& w : r.walls) EXPECT_TRUE(w.seen) << "segment " << w.segment;
+    // Corners: the box's, in the model's frame.
+    const Eigen::Vector2d corner = b.origin;
+    double best = 1e9;
+    for (const auto& p : r.outline) best = std::min(best, (p - corner).norm());
+    EXPECT_LT(best, 0.03);
+    EXPECT_TRUE(r.warnings.empty());
+  }
+}
+
+TEST(MeasureRoom, AWallSeenThroughADoorwayIsNotTheRoomsBound) {
+  RoomBuilder b = BoxRoom(4.0, 5.5, 2.6, 0.4);
+  b.Vertical(b.AddSegment(SegmentClass::kVertical), 4.0 + 1.5, 1.0, 4.0 + 1.5, 3.0, 0, 2.2);  // the hall's far wall
+  const RoomMeasurements r = MeasureRoom(b.in);
+  ExpectCovers(r.width, 4.0, 0.03);
+}
+
+TEST(MeasureRoom, AMissingWallGivesALowerBoundAndAPartialOutline) {
+  RoomBuilder b = BoxRoom(4.0, 5.5, 2.6, 0.2, {true, true, false, true}, false);
+  const RoomMeasurements r = MeasureRoom(b.in);
+  ExpectCovers(r.width, 4.0, 0.03);
+  ASSERT_TRUE(r.length.known());
+  EXPECT_NEAR(r.length.value, 5.5, 0.05) << "the floor's extent";
+  EXPECT_TRUE(std::isnan(r.length.hi95)) << "a lower bound has no upper end";
+  EXPECT_NE(r.length.basis.find("at least"), std::string::npos) << r.length.basis;
+  EXPECT_FALSE(r.outline_complete);
+  EXPECT_FALSE(r.ceiling_height.known());
+  EXPECT_NE(r.ceiling_height.basis.find("not seen"), std::string::npos);
+  EXPECT_NE(r.floor_area.basis.find("at least"), std::string::npos) << r.floor_area.basis;
+  EXPECT_FALSE(r.warnings.empty());
+}
+
+TEST(MeasureRoom, AWallSeenInPartIsFlaggedExtrapolated) {
+  RoomBuilder b = BoxRoom(4.0, 5.5, 2.6, 0.0, {true, true, true, false});
+  b.Vertical(b.AddSegment(SegmentClass::kVertical), 0, 0.2, 0, 2.4, 0, 2.6);  // the wall at u = 0, seen 40 %
+  const RoomMeasurements r = MeasureRoom(b.in);
+  ExpectCovers(r.width, 4.0, 0.03);
+  int extrapolated = 0;
+  for (const auto& w : r.walls) extrapolated += !w.seen;
+  EXPECT_EQ(extrapolated, 1);
+  EXPECT_NE(r.width.basis.find("extrapolated"), std::string::npos) << r.width.basis;
+}
+
+TEST(MeasureRoom, NoWallsNoFloorIsUnknownNotZero) {
+  RoomInputs in;
+  PlaneSegment s;
+  in.segments.push_back(s);
+  for (int i = 0; i < 50; ++i) {
+    in.points.emplace_back(static_cast<float>(i) * 0.01f, 0.f, 0.5f);
+    in.labels.push_back(0);
+  }
+  const RoomMeasurements r = MeasureRoom(in);
+  EXPECT_FALSE(r.width.known());
+  EXPECT_FALSE(r.floor_area.known());
+  EXPECT_NE(r.width.basis.find("unknown"), std::string::npos);
+  in.labels.pop_back();
+  EXPECT_THROW(MeasureRoom(in), Error);
+}
+
+TEST(MeasureRoom, AFloorReachingPastAWallWidensTheIntervalAndWarns) {
+  RoomBuilder b = BoxRoom(4.0, 5.5, 2.6, 0.0);
+  b.Horizontal(0, 4.05, 4.8, 1.0, 3.0, 0);  // floor points 0.8 m past the wall at u = 4 (a drifted, doubled floor)
+  const RoomMeasurements r = MeasureRoom(b.in);
+  ASSERT_TRUE(r.width.known());
+  const double half = (r.width.hi95 - r.width.lo95) / 2;
+  EXPECT_GT(half, 1.96 * 0.45) << "the 0.5 m overshoot (past the 0.3 m allowance) is in the error";
+  EXPECT_NE(r.width.basis.find("past a wall"), std::string::npos) << r.width.basis;
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.front().find("contradicts itself"), std::string::npos) << r.warnings.front();
+  const RoomMeasurements clean = MeasureRoom(BoxRoom(4.0, 5.5, 2.6, 0.0).in);
+  EXPECT_LT((clean.width.hi95 - clean.width.lo95) / 2, 0.2) << "without it the interval is the scale's";
+}
