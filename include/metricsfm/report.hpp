@@ -19,11 +19,12 @@ std::string RenderEvalReport(const std::string& eval_json_text, const std::strin
 // The run page (WS/report.html) from the texts of WS/report.json (stages, timings, counts,
 // warnings), WS/metric/transform.json (scale, 95 % interval, status, evidence),
 // WS/aligned/segments.json (height histogram of horizontal surfaces with the classes chosen) and
-// WS/eval/eval.json. Each may be empty (absent): the page says what is missing (e.g. "scale not
+// WS/eval/eval.json, WS/metric/room.json. Each may be empty (absent): the page says what is missing (e.g. "scale not
 // determined"); an unreadable one is listed among the warnings.
 struct RunReportInputs {
   std::string workspace;  // shown on the page
   std::string report_json, transform_json, segments_json, eval_json;
+  std::string room_json;  // WS/metric/room.json: the room's measurements with their intervals
 };
 std::string RenderRunReport(const RunReportInputs& inputs);
 

@@ -3,6 +3,7 @@
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/pipeline/artifacts.hpp"
+#include "metricsfm/pipeline/scale_stage.hpp"
 #include "metricsfm/stopwatch.hpp"
 
 namespace fs = std::filesystem;
@@ -63,6 +64,7 @@ MeasureSummary RunMeasure(const MeasureStageOptions& o, Workspace& ws) {
   add("floor_area_m2", s.room.floor_area);
   ws.RecordStage("measure", figures, options, s.room.warnings);
   ws.MarkStageDone("measure", fp);
+  RunReport(ws);  // the page gains the room
   return s;
 }
 

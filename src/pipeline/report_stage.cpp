@@ -19,6 +19,7 @@ fs::path RunReport(const Workspace& ws) {
   in.transform_json = TextIfExists(ws.transform());
   in.segments_json = TextIfExists(ws.segments_json());
   in.eval_json = TextIfExists(ws.eval_json());
+  in.room_json = TextIfExists(ws.room_json());
   const std::string page = RenderRunReport(in);
   WriteFileAtomically(ws.report_html(), [&](std::ofstream& f) { f << page; }, false);
   return ws.report_html();

@@ -153,6 +153,26 @@ std::string WarningsSection(const json& rep, std::vector<std::string> warnings) 
   return b;
 }
 
+// The room's figures as measure wrote them: value, 95 % interval (or "at least"), basis.
+std::string RoomSection(const json& room) {
+  using namespace report;
+  std::string b = "<h2>Room</h2>";
+  if (!room.is_object()) return b + "<p id='room'>Not measured: WS/metric/room.json is absent (run 'metricsfm measure').</p>";
+  b += "<table id='room'><tr><th>figure</th><th>value</th><th>95 % interval</th><th>basis</th></tr>";
+  const std::pair<const char*, const char*> rows[] = {
+      {"width", "m"}, {"length", "m"}, {"ceiling_height", "m"}, {"floor_area", "m2"}};
+  for (const auto& [key, unit] : rows) {
+    const json f = room.contains(key) ? room[key] : json();
+    const double v = Get(f, "value"), lo = Get(f, "lo95"), hi = Get(f, "hi95");
+    const std::string value = std::isfinite(v) ? Num(v, "%.2f") + " " + unit : "unknown";
+    const std::string interval = !std::isfinite(v) ? "" : std::isfinite(hi) ? "[" + Num(lo, "%.2f") + ", " + Num(hi, "%.2f") + "]"
+                                                                              : "at least " + Num(lo, "%.2f");
+    b += "<tr><td>" + std::string(key) + "</td><td>" + value + "</td><td>" + interval + "</td><td>" +
+         Escape(f.is_object() ? f.value("basis", "") : "") + "</td></tr>";
+  }
+  return b + "</table>";
+}
+
 }  // namespace
 
 std::string RenderRunReport(const RunReportInputs& in) {
@@ -162,8 +182,9 @@ std::string RenderRunReport(const RunReportInputs& in) {
   const json tr = ParseOptional(in.transform_json, "transform.json", problems);
   const json seg = ParseOptional(in.segments_json, "segments.json", problems);
   const json ev = ParseOptional(in.eval_json, "eval.json", problems);
+  const json room = ParseOptional(in.room_json, "room.json", problems);
   std::string b = "<h1>metricsfm run report</h1><p>Workspace: <code>" + Escape(in.workspace) + "</code></p>";
-  b += ScaleSection(tr) + HeightsSection(seg, tr) + StagesSection(rep);
+  b += ScaleSection(tr) + RoomSection(room) + HeightsSection(seg, tr) + StagesSection(rep);
   if (ev.is_object()) {
     b += "<h2>Evaluation</h2><p>Scale error " + Num(Get(ev, "scale_error_pct"), "%+.2f") + " %, gravity error " + Num(Get(ev, "gravity_error_deg"), "%.2f") +
          " deg (details: <a href='eval/report.html'>eval/report.html</a>).</p>";

@@ -182,6 +182,9 @@ TEST(CliUsage, MeasureTheDemoRoom) {
   EXPECT_EQ(room["walls"].size(), 4u);
   const auto forced = RunCli({"measure", "--workspace", ws.string(), "--force", "--quiet"});
   ASSERT_EQ(forced.rc, 0) << forced.out;
+  std::ifstream page(ws / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("<table id='room'>"), std::string::npos) << "the run report gains the room";
   EXPECT_EQ(ReadJson(ws / "metric" / "room.json"), room) << "deterministic";
 }
 

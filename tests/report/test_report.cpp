@@ -143,6 +143,21 @@ TEST(RunReport, SaysWhenScaleIsMissingOrUndetermined) {
   EXPECT_TRUE(Contains(empty, "segments.json is absent"));
 }
 
+TEST(RunReport, RoomFiguresWithTheirIntervalsOrWhatIsMissing) {
+  RunReportInputs in;
+  EXPECT_TRUE(Contains(RenderRunReport(in), "Not measured: WS/metric/room.json is absent"));
+  in.room_json = R"J({"width": {"value": 4.384, "lo95": 4.166, "hi95": 4.603, "basis": "between two walls (segments 3 and 5)"},
+                     "length": {"value": 5.2, "lo95": 5.01, "hi95": null, "basis": "at least: the floor's extent"},
+                     "ceiling_height": {"value": null, "lo95": null, "hi95": null, "basis": "unknown: the ceiling was not seen"},
+                     "floor_area": {"value": 22.058, "lo95": 19.864, "hi95": 24.252, "basis": "the rectangle <of> walls"}})J";
+  const std::string page = RenderRunReport(in);
+  for (const char* s : {"<table id='room'>", "4.38 m", "[4.17, 4.60]", "at least 5.01", "unknown", "the ceiling was not seen",
+                        "22.06 m2", "[19.86, 24.25]", "the rectangle &lt;of&gt; walls"})
+    EXPECT_TRUE(Contains(page, s)) << s;
+  in.room_json = "{not json";
+  EXPECT_TRUE(Contains(RenderRunReport(in), "room.json is not readable JSON"));
+}
+
 TEST(EvalReport, KeyFiguresFromEvalJson) {
   TempDir tmp;
   const fs::path out = EvalRun(tmp.path());
