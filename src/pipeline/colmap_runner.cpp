@@ -168,9 +168,8 @@ fs::path ColmapRunner::Locate(const std::string& explicit_binary) {
   // machine's setup (exit 7).
   auto check = [](const fs::path& p, const std::string& origin) {
     if (!IsExecutable(p)) {
-      const std::string what = p.string() + " (from " + origin + ") is not an executable colmap program";
       if (origin == "--colmap") ThrowBadInput("--colmap", "", p.string() + " is not an executable colmap program");
-      throw Error(ErrorKind::kExternalTool, what);
+      throw Error(ErrorKind::kExternalTool, p.string() + " (from " + origin + ") is not an executable colmap program");
     }
     return p;
   };

@@ -124,13 +124,18 @@ bool ImagesStaged(const Workspace& ws, const IngestResult& in) {
   return true;
 }
 
+// True when `path` is `folder` or lies under it (both canonical).
+bool Within(const fs::path& path, const fs::path& folder) {
+  return std::mismatch(folder.begin(), folder.end(), path.begin(), path.end()).first == folder.end();
+}
+
 // WS/image_links: every kept image under its safe name (a link, or a decoded copy of a HEIF file),
 // built aside and renamed into place, so a killed run never leaves a partial folder that looks whole.
 void StageImages(const SparseRun& run, const IngestResult& in, const fs::path& images_dir) {
   std::error_code ec;
-  const fs::path user = fs::weakly_canonical(images_dir, ec), ours = fs::weakly_canonical(run.ws.images(), ec);
+  const fs::path user = fs::weakly_canonical(images_dir, ec);
   for (const fs::path& f : {run.ws.images(), run.ws.images_tmp()})
-    if (fs::weakly_canonical(f, ec) == user || std::mismatch(ours.begin(), ours.end(), user.begin(), user.end()).first == ours.end())
+    if (Within(user, fs::weakly_canonical(f, ec)))
       ThrowBadInput(images_dir.string(), "", "is the workspace's own " + f.filename().string() + " folder: give the folder of your photos");
   const fs::path tmp = run.ws.images_tmp();
   TempFiles temp({tmp});
