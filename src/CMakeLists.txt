@@ -28,12 +28,12 @@ metricsfm_add_stage(synth
   DEPS metricsfm_io metricsfm_common nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_videoio
        Threads::Threads)
 
-foreach(folder geometry dense segment align scale refine measure eval report pipeline)
+foreach(folder geometry dense segment align scale refine measure eval batch report pipeline)
   add_subdirectory(${folder})
 endforeach()
 
 metricsfm_add_stage(cli SOURCES cli/app.cpp cli/cmd_pipeline.cpp cli/cmd_scale.cpp cli/cmd_evaluate.cpp cli/cmd_tools.cpp
-                         cli/cmd_synth.cpp
+                         cli/cmd_synth.cpp cli/cmd_batch.cpp
   DEPS metricsfm_pipeline metricsfm_synth metricsfm_eval metricsfm_io metricsfm_common CLI11::CLI11)
 add_executable(metricsfm cli/main.cpp)
 target_compile_options(metricsfm PRIVATE ${METRICSFM_WARNINGS})

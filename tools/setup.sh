@@ -15,6 +15,7 @@ PACKAGES=(
   libheif-examples ffmpeg
   clang
   chromium
+  slurm-wlm munge
   python3
 )
 

@@ -16,6 +16,7 @@ enum class ErrorKind {
   kScaleUndetermined = 5,    // the evidence cannot fix the metric scale
   kExternalTool = 7,         // a required program (colmap) is missing or failed
   kBusy = 8,                 // another metricsfm command is writing the same workspace
+  kScenesFailed = 9,         // batch: one or more scenes failed (each workspace says why)
   kInterrupted = 130,        // Ctrl-C (128 + SIGINT, as shells report it)
 };
 

@@ -5,6 +5,9 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include "metricsfm/batch.hpp"
 
 namespace metricsfm {
 
@@ -27,5 +30,11 @@ struct RunReportInputs {
   std::string room_json;  // WS/metric/room.json: the room's measurements with their intervals
 };
 std::string RenderRunReport(const RunReportInputs& inputs);
+
+// A batch folder's page (DIR/summary.html): the counts by state, a table of every scene (state,
+// scale with its sigma, evaluate's figures, the reason of a refusal or failure) and a plot of
+// each evaluated scene's |scale error| against its sigma, with the 1.96 sigma line that an honest
+// 95 % interval stays under. Refreshes itself every 30 s while scenes are queued or running.
+std::string RenderBatchSummary(const std::vector<SceneStatus>& scenes, const std::string& generated);
 
 }  // namespace metricsfm

@@ -38,6 +38,7 @@ void BuildApp(CLI::App& app, GlobalOptions& global) {
   AddSynth(app, global);
   AddConvert(app, global);
   AddInfo(app, global);
+  AddBatch(app, global);
 }
 
 void AddFlags(const CLI::App& app, const std::string& command, std::vector<FlagInfo>& out) {
@@ -54,6 +55,22 @@ void AddFlags(const CLI::App& app, const std::string& command, std::vector<FlagI
 }
 
 }  // namespace
+
+std::string CheckRunFlags(const std::vector<std::string>& options) {
+  CLI::App app{kDescription};
+  GlobalOptions global;
+  BuildApp(app, global);
+  app.get_subcommand("run")->callback(std::function<void()>());  // parse only: nothing runs
+  std::vector<std::string> args{"run", "--images", ".", "--workspace", "."};
+  args.insert(args.end(), options.begin(), options.end());
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes the arguments last first
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 std::vector<FlagInfo> ListFlags() {
   CLI::App app{kDescription};

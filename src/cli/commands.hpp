@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "metricsfm/pipeline/measure_stage.hpp"
 #include "metricsfm/pipeline/scale_stage.hpp"
@@ -53,5 +54,10 @@ void AddEvaluate(CLI::App& app, GlobalOptions& global);
 void AddSynth(CLI::App& app, GlobalOptions& global);
 void AddConvert(CLI::App& app, GlobalOptions& global);
 void AddInfo(CLI::App& app, GlobalOptions& global);
+void AddBatch(CLI::App& app, GlobalOptions& global);
+
+// "" when `options` are flags `metricsfm run` accepts (parsed by the real command line, values
+// checked), else CLI11's complaint: the batch manifest's check of its options column.
+std::string CheckRunFlags(const std::vector<std::string>& options);
 
 }  // namespace metricsfm::cli

@@ -11,6 +11,7 @@ const char* ErrorKindName(ErrorKind kind) {
     case ErrorKind::kScaleUndetermined: return "scale undetermined";
     case ErrorKind::kExternalTool: return "external tool failed";
     case ErrorKind::kBusy: return "workspace busy";
+    case ErrorKind::kScenesFailed: return "scenes failed";
     case ErrorKind::kInterrupted: return "interrupted";
   }
   return "error";

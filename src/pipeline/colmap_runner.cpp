@@ -12,6 +12,7 @@
 #include <cstring>
 #include <ctime>
 #include <deque>
+#include <mutex>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -29,19 +30,28 @@ std::atomic<bool> g_interrupted{false};
 
 void OnSigint(int) { g_interrupted = true; }
 
-// Installs our SIGINT handler for the lifetime of one child and restores the previous one.
+// Installs our SIGINT handler while any child runs and restores the previous one when the last
+// ends: the batch pool runs several children at once, from several threads.
 class SigintGuard {
  public:
   SigintGuard() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (users_++ > 0) return;
     struct sigaction sa {};
     sa.sa_handler = OnSigint;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &previous_);
+    g_interrupted = false;
   }
-  ~SigintGuard() { sigaction(SIGINT, &previous_, nullptr); }
+  ~SigintGuard() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (--users_ == 0) sigaction(SIGINT, &previous_, nullptr);
+  }
 
  private:
-  struct sigaction previous_ {};
+  static inline std::mutex mutex_;
+  static inline int users_ = 0;
+  static inline struct sigaction previous_ {};
 };
 
 std::string ShellQuote(const std::string& s) {
@@ -89,7 +99,6 @@ int RunProcess(const std::vector<std::string>& argv, const fs::path& log,
   cenv.push_back(nullptr);
 
   SigintGuard guard;
-  g_interrupted = false;
   const pid_t pid = ::fork();
   if (pid < 0) throw Error(ErrorKind::kInternal, std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {

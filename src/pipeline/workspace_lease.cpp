@@ -4,7 +4,10 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <sys/stat.h>
+
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -57,11 +60,27 @@ void ClaimFolder(const fs::path& root) {
   if (!out) ThrowBadInput(marker.string(), "", "cannot be written");
 }
 
+// A batch task holds the lock and starts `metricsfm run` in the workspace: the child receives the
+// locked descriptor and its number in kLockFdEnv. It adopts the lock only when that descriptor is
+// open on this very WS/.lock and the lock on it is ours (flock on the shared open file succeeds).
+bool AdoptInheritedLock(const fs::path& lock) {
+  const char* env = std::getenv(WorkspaceLease::kLockFdEnv);
+  if (!env || !*env) return false;
+  char* end = nullptr;
+  const long fd = std::strtol(env, &end, 10);
+  if (*end || fd < 0 || fd > 1 << 20) return false;
+  struct stat inherited {}, file {};
+  if (::fstat(static_cast<int>(fd), &inherited) != 0 || ::stat(lock.c_str(), &file) != 0) return false;
+  if (inherited.st_dev != file.st_dev || inherited.st_ino != file.st_ino) return false;
+  return ::flock(static_cast<int>(fd), LOCK_EX | LOCK_NB) == 0;
+}
+
 }  // namespace
 
 WorkspaceLease::WorkspaceLease(const fs::path& root) {
   ClaimFolder(root);
   const fs::path lock = root / kLock;
+  if (AdoptInheritedLock(lock)) return;  // the parent's lock covers this process; it releases it
   fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) ThrowBadInput(lock.string(), "", std::string("cannot be opened: ") + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
@@ -73,6 +92,21 @@ WorkspaceLease::WorkspaceLease(const fs::path& root) {
                                         lock.string() + " is locked); wait for it to end, or use another --workspace");
     ThrowBadInput(lock.string(), "", std::string("cannot be locked: ") + std::strerror(err));
   }
+}
+
+int WorkspaceLease::InheritableFd() const {
+  if (fd_ < 0) return -1;
+  const int flags = ::fcntl(fd_, F_GETFD);
+  if (flags >= 0) ::fcntl(fd_, F_SETFD, flags & ~FD_CLOEXEC);
+  return fd_;
+}
+
+bool WorkspaceLease::Held(const fs::path& root) {
+  const int fd = ::open((root / kLock).c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  return held;
 }
 
 WorkspaceLease::~WorkspaceLease() {

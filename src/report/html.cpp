@@ -143,6 +143,33 @@ std::string LineChart(const std::vector<Series>& series, const std::string& x_la
   return s + "</svg>";
 }
 
+std::string ScatterChart(const std::vector<double>& x, const std::vector<double>& y, const std::vector<std::string>& labels,
+                         const std::string& x_label, const std::string& y_label, const std::vector<Guide>& guides) {
+  double x1 = 0, y1 = 0;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    x1 = std::max(x1, x[i]);
+    y1 = std::max(y1, y[i]);
+  }
+  x1 = x1 > 0 ? x1 * 1.15 : 1;
+  y1 = y1 > 0 ? y1 * 1.15 : 1;
+  const double pw = kW - kLeft - kRight, ph = kH - kTop - kBottom;
+  auto px = [&](double v) { return kLeft + std::min(v, x1) / x1 * pw; };
+  auto py = [&](double v) { return kTop + ph - std::min(v, y1) / y1 * ph; };
+  std::string s = SvgOpen() + Axes(0, x1, 0, y1, x_label, y_label);
+  for (const auto& g : guides) {
+    // The line from the origin to where it leaves the plot, at the top or at the right.
+    const double xe = g.slope * x1 > y1 ? y1 / g.slope : x1;
+    s += "<line x1='" + F(px(0)) + "' y1='" + F(py(0)) + "' x2='" + F(px(xe)) + "' y2='" + F(py(g.slope * xe)) + "' class='marker'/>";
+    s += "<text x='" + F(px(xe) - 4) + "' y='" + F(py(g.slope * xe) + 12) + "' text-anchor='end'>" + Escape(g.label) + "</text>";
+  }
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+    s += "<circle cx='" + F(px(x[i])) + "' cy='" + F(py(y[i])) + "' r='4' fill='#4a78b5'><title>" +
+         Escape(i < labels.size() ? labels[i] : "") + "</title></circle>";
+  }
+  return s + "</svg>";
+}
+
 std::string HBarChart(const std::vector<std::string>& labels, const std::vector<double>& values, const std::string& unit) {
   double vmax = 0;
   for (double v : values) vmax = std::max(vmax, v);

@@ -31,6 +31,13 @@ std::string BarChart(const std::vector<double>& counts, double x0, double bin, c
                      const std::string& color = "#4a78b5");
 std::string LineChart(const std::vector<Series>& series, const std::string& x_label, const std::string& y_label,
                       double y_max = 0);
+// Points (x[i], y[i]) with their labels as tooltips, and dashed guide lines y = slope * x.
+struct Guide {
+  double slope = 1;
+  std::string label;
+};
+std::string ScatterChart(const std::vector<double>& x, const std::vector<double>& y, const std::vector<std::string>& labels,
+                         const std::string& x_label, const std::string& y_label, const std::vector<Guide>& guides = {});
 // Horizontal bars, one per label (timings).
 std::string HBarChart(const std::vector<std::string>& labels, const std::vector<double>& values, const std::string& unit);
 

@@ -33,3 +33,9 @@ add_dependencies(test_resume metricsfm)
 add_test(NAME CliFuzz.FiveHundredArgumentVectors
          COMMAND fuzz_cli --runs 500 --seed 7 --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz_cli)
 set_tests_properties(CliFuzz.FiveHundredArgumentVectors PROPERTIES TIMEOUT 600)
+
+# metricsfm batch: manifests, the Slurm script, states; three small rooms on the local pool and on
+# a one-node Slurm started by the test (munge + slurm-wlm), then a rerun after the fix.
+metricsfm_add_test(test_batch SOURCES test_batch.cpp DEPS metricsfm_pipeline nlohmann_json::nlohmann_json
+                   PROPERTIES TIMEOUT 1800)
+add_dependencies(test_batch metricsfm)

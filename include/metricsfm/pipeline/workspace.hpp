@@ -53,6 +53,9 @@ class Workspace {
   // evaluate
   std::filesystem::path eval() const { return root_ / "eval"; }
   std::filesystem::path eval_json() const { return root_ / "eval" / "eval.json"; }
+  // A batch scene's task record (docs/batch.md) and the output of its commands.
+  std::filesystem::path batch_task() const { return root_ / "batch_task.json"; }
+  std::filesystem::path batch_log() const { return root_ / "log" / "batch.log"; }
 
   // The image folder COLMAP reads: WS/image_links (the images under their safe names), or for a
   // workspace written before those, ingest.json's "folder"; empty when there is no ingest list.

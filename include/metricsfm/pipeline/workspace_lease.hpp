@@ -20,8 +20,16 @@ class WorkspaceLease {
   WorkspaceLease(const WorkspaceLease&) = delete;
   WorkspaceLease& operator=(const WorkspaceLease&) = delete;
 
+  // The lock's descriptor, made to survive exec, for a child that works in the same workspace
+  // under this lease (it finds the number in kLockFdEnv and adopts the lock instead of being
+  // refused); -1 when this lease adopted its parent's.
+  int InheritableFd() const;
+  // True when some process holds `root`'s lock now (a shared probe, released at once).
+  static bool Held(const std::filesystem::path& root);
+
   static constexpr const char* kMarker = ".metricsfm-workspace";
   static constexpr const char* kLock = ".lock";
+  static constexpr const char* kLockFdEnv = "METRICSFM_WORKSPACE_LOCK_FD";
 
  private:
   int fd_ = -1;

@@ -1,0 +1,1 @@
+metricsfm_add_test(test_batch_manifest SOURCES test_manifest.cpp test_summary.cpp DEPS metricsfm_batch metricsfm_report nlohmann_json::nlohmann_json)
