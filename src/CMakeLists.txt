@@ -28,7 +28,7 @@ metricsfm_add_stage(synth
   DEPS metricsfm_io metricsfm_common nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_videoio
        Threads::Threads)
 
-foreach(folder geometry dense segment align scale refine measure eval batch report pipeline)
+foreach(folder geometry dense segment align scale refine measure floorplan eval batch report pipeline)
   add_subdirectory(${folder})
 endforeach()
 

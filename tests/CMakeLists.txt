@@ -19,6 +19,6 @@ function(metricsfm_add_test name)
 endfunction()
 
 # The tree mirrors src/: tests/<folder>/ tests src/<folder>/.
-foreach(folder common io ingest features sfm synth cli dense align segment scale refine measure eval batch report)
+foreach(folder common io ingest features sfm synth cli dense align segment scale refine measure floorplan eval batch report)
   add_subdirectory(${folder})
 endforeach()

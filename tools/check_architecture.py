@@ -25,7 +25,7 @@ problems = []
 # Third-party include prefixes and the name the design table uses for each.
 THIRD_PARTY = {
     "Eigen/": "Eigen", "opencv2/": "OpenCV", "pcl/": "PCL", "ceres/": "Ceres", "nlohmann/": "nlohmann-json",
-    "exiv2/": "exiv2", "libheif/": "libheif", "sqlite3.h": "SQLite", "CLI/": "CLI11", "omp.h": "OpenMP", "gtest/": "GoogleTest",
+    "exiv2/": "exiv2", "libheif/": "libheif", "dxflib/": "dxflib", "sqlite3.h": "SQLite", "CLI/": "CLI11", "omp.h": "OpenMP", "gtest/": "GoogleTest",
 }
 POSIX = ("sys/", "unistd.h", "fcntl.h", "signal.h", "spawn.h", "poll.h", "errno.h", "wait.h", "dirent.h")
 # Top-level public headers that belong to the common library (the rest are named after theirs).

@@ -11,7 +11,7 @@ PACKAGES=(
   colmap
   libopencv-dev libceres-dev libpcl-dev libeigen3-dev
   libgtest-dev libgmock-dev libsqlite3-dev
-  libcli11-dev nlohmann-json3-dev libfmt-dev libexiv2-dev libheif-dev libtbb-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev libexiv2-dev libheif-dev libdxflib-dev libtbb-dev
   libheif-examples ffmpeg
   clang
   chromium

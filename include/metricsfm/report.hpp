@@ -28,6 +28,7 @@ struct RunReportInputs {
   std::string workspace;  // shown on the page
   std::string report_json, transform_json, segments_json, eval_json;
   std::string room_json;  // WS/metric/room.json: the room's measurements with their intervals
+  std::string floor_plan_svg;  // WS/metric/floor_plan.svg, inlined under the room's table
 };
 std::string RenderRunReport(const RunReportInputs& inputs);
 

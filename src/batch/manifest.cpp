@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "metricsfm/batch.hpp"
@@ -108,7 +109,7 @@ class RowChecker {
     if (!video.empty()) s.video = Existing("video", video, false);
     if (const std::string ref = Cell("reference"); !ref.empty()) s.reference = Existing("reference", ref, false);
     if (const std::string poses = Cell("reference_poses"); !poses.empty())
-      s.reference_poses = Existing("reference_poses", poses, false);
+      s.reference_poses = Existing("reference_poses", poses, std::nullopt);  // a file or a model folder
     CheckOptions(Cell("options"), s.options);
     if (!failed_) out_.scenes.push_back(std::move(s));
   }
@@ -123,11 +124,12 @@ class RowChecker {
     out_.problems.push_back({row_, column, message});
     failed_ = true;
   }
-  fs::path Existing(const std::string& column, const std::string& cell, bool folder) {
+  // folder: true a folder, false a file, nullopt either.
+  fs::path Existing(const std::string& column, const std::string& cell, std::optional<bool> folder) {
     const fs::path p = Resolve(base_, cell);
     std::error_code ec;
-    if (folder ? !fs::is_directory(p, ec) : !fs::is_regular_file(p, ec))
-      Problem(column, (folder ? "no such folder " : "no such file ") + p.string());
+    const bool ok = !folder ? fs::exists(p, ec) : *folder ? fs::is_directory(p, ec) : fs::is_regular_file(p, ec);
+    if (!ok) Problem(column, (!folder ? "no such file or folder " : *folder ? "no such folder " : "no such file ") + p.string());
     return p;
   }
   void CheckOptions(const std::string& cell, std::vector<std::string>& words) {

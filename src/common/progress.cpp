@@ -85,6 +85,7 @@ void Progress::Print(bool final_line) {
   const auto now = std::chrono::steady_clock::now();
   const double since_last = std::chrono::duration<double>(now - last_print_).count();
   if (!final_line && since_last < (tty_ ? kTtyInterval : kPlainInterval)) return;
+  if (!final_line && !tty_ && total_ > 0 && done_ >= total_) return;  // the final line says it, once
   last_print_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const std::string line = Format(stage_, done_, total_, elapsed, tty_);

@@ -1,5 +1,6 @@
 // Every scene's state from the batch plan and the scenes' workspaces, and the summary files.
 #include <cmath>
+#include <sstream>
 
 #include "batch_steps.hpp"
 #include "metricsfm/error.hpp"
@@ -73,14 +74,12 @@ SceneStatus ReadScene(const BatchFolder& folder, const std::string& id) {
     s.reason = "interrupted: the task ended without recording an exit code (killed, out of memory or past its time limit?)";
   }
   if (s.state == SceneState::kRunning || s.state == SceneState::kFailed) {
-    // The running command's latest line, or the failed one's last: the log is the workspace's.
+    // The running command's latest line, or the failed one's last: the log is the workspace's. Our
+    // own "# <time> <command>" lines mark where each command starts and are passed over.
     try {
-      const std::string log = ReadFileToString(ws.batch_log());
-      std::size_t end = log.find_last_not_of("\n\r");
-      if (end != std::string::npos) {
-        const std::size_t begin = log.find_last_of("\n\r", end);
-        s.last_log_line = log.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
-      }
+      std::istringstream log(ReadFileToString(ws.batch_log()));
+      for (std::string line; std::getline(log, line);)
+        if (!line.empty() && line.rfind("# ", 0) != 0) s.last_log_line = line;
     } catch (const std::exception&) {
     }
     if (s.state == SceneState::kRunning) s.reason = s.last_log_line;

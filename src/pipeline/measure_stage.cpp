@@ -1,6 +1,8 @@
 #include "metricsfm/pipeline/measure_stage.hpp"
 
 #include "metricsfm/error.hpp"
+#include "metricsfm/floorplan.hpp"
+#include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/pipeline/artifacts.hpp"
 #include "metricsfm/pipeline/scale_stage.hpp"
@@ -29,6 +31,20 @@ RoomInputs LoadRoomInputs(const Workspace& ws, const TransformRecord& t) {
   return in;
 }
 
+// WS/metric/floor_plan.svg and .dxf; a room without an outline has none (and old ones go).
+void WriteFloorPlans(const Workspace& ws, const RoomMeasurements& room) {
+  std::error_code ec;
+  if (room.outline.size() < 3) {
+    fs::remove(ws.floor_plan_svg(), ec);
+    fs::remove(ws.floor_plan_dxf(), ec);
+    return;
+  }
+  const FloorPlan plan = BuildFloorPlan(room);
+  const std::string svg = FloorPlanSvg(plan, "floor plan of " + ws.root().filename().string());
+  WriteFileAtomically(ws.floor_plan_svg(), [&](std::ofstream& f) { f << svg; }, false);
+  WriteFloorPlanDxf(plan, ws.floor_plan_dxf());
+}
+
 }  // namespace
 
 MeasureSummary RunMeasure(const MeasureStageOptions& o, Workspace& ws) {
@@ -50,10 +66,15 @@ MeasureSummary RunMeasure(const MeasureStageOptions& o, Workspace& ws) {
   if (current) {
     s.resumed = true;
     ws.RecordResumed("measure");
+    if (!fs::is_regular_file(ws.floor_plan_svg()) || !fs::is_regular_file(ws.floor_plan_dxf())) {
+      WriteFloorPlans(ws, s.room);  // a workspace measured before the floor plans existed
+      RunReport(ws);
+    }
     return s;
   }
   ws.ClearStage("measure");
   WriteRoomJson(ws.room_json(), s.room, t.scale, t.scale_sigma);
+  WriteFloorPlans(ws, s.room);
   std::vector<std::pair<std::string, double>> figures{{"seconds", s.seconds}};
   auto add = [&](const char* key, const Measurement& m) {
     if (m.known()) figures.emplace_back(key, m.value);

@@ -20,6 +20,7 @@ fs::path RunReport(const Workspace& ws) {
   in.segments_json = TextIfExists(ws.segments_json());
   in.eval_json = TextIfExists(ws.eval_json());
   in.room_json = TextIfExists(ws.room_json());
+  in.floor_plan_svg = TextIfExists(ws.floor_plan_svg());
   const std::string page = RenderRunReport(in);
   WriteFileAtomically(ws.report_html(), [&](std::ofstream& f) { f << page; }, false);
   return ws.report_html();

@@ -173,6 +173,15 @@ std::string RoomSection(const json& room) {
   return b + "</table>";
 }
 
+// The floor plan's SVG inlined (without its XML declaration) so that the page stays one file.
+std::string FloorPlanSection(const std::string& svg) {
+  if (svg.empty()) return "";
+  const std::size_t start = svg.find("<svg");
+  if (start == std::string::npos) return "";
+  return "<h3>Floor plan</h3><div id='floor-plan'>" + svg.substr(start) +
+         "</div><p>Also WS/metric/floor_plan.svg and floor_plan.dxf (metres).</p>";
+}
+
 }  // namespace
 
 std::string RenderRunReport(const RunReportInputs& in) {
@@ -184,7 +193,7 @@ std::string RenderRunReport(const RunReportInputs& in) {
   const json ev = ParseOptional(in.eval_json, "eval.json", problems);
   const json room = ParseOptional(in.room_json, "room.json", problems);
   std::string b = "<h1>metricsfm run report</h1><p>Workspace: <code>" + Escape(in.workspace) + "</code></p>";
-  b += ScaleSection(tr) + RoomSection(room) + HeightsSection(seg, tr) + StagesSection(rep);
+  b += ScaleSection(tr) + RoomSection(room) + FloorPlanSection(in.floor_plan_svg) + HeightsSection(seg, tr) + StagesSection(rep);
   if (ev.is_object()) {
     b += "<h2>Evaluation</h2><p>Scale error " + Num(Get(ev, "scale_error_pct"), "%+.2f") + " %, gravity error " + Num(Get(ev, "gravity_error_deg"), "%.2f") +
          " deg (details: <a href='eval/report.html'>eval/report.html</a>).</p>";

@@ -147,6 +147,26 @@ void ExpectFirstPass(const fs::path& out) {
       << by_id.at("hall")["reason"];
 }
 
+// Polls --status until a scene is running (true) or 60 s pass; then renders summary.html in
+// headless Chromium to `png` (under the suite's folder) when one is named and Chromium exists.
+bool SawRunning(const fs::path& out, const std::string& png) {
+  for (int i = 0; i < 300; ++i) {
+    const auto status = RunCli({"batch", "--status", out.string()});
+    if (status.out.find(" running ") != std::string::npos) {
+      std::printf("--status while the array runs:\n%s", status.out.c_str());
+      if (!png.empty() && !test::Chromium().empty()) {
+        std::string dom;
+        EXPECT_TRUE(test::RenderInChromium(out / "summary.html", out.parent_path() / png, dom));
+        EXPECT_NE(dom.find("data-status=\"running\""), std::string::npos);
+        EXPECT_NE(dom.find("<circle"), std::string::npos);  // the done scenes' scale errors are plotted
+      }
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return false;
+}
+
 // Every figure of every scene the same, whichever engine ran it.
 void ExpectSameResults(const fs::path& a, const fs::path& b) {
   const auto sa = ScenesById(a), sb = ScenesById(b);
@@ -175,21 +195,7 @@ TEST_F(BatchRun, LocalPoolAndSlurmGiveTheSameScenesAndARerunFinishesOnlyTheFixed
   const std::string job = JobId(submitted.out);
   ASSERT_FALSE(job.empty()) << submitted.out;
   // --status while the tasks run: what a user watching the cluster sees.
-  bool saw_running = false;
-  for (int i = 0; i < 300 && !saw_running; ++i) {
-    const auto status = RunCli({"batch", "--status", slurm_out.string()});
-    saw_running = status.out.find(" running ") != std::string::npos;
-    if (saw_running) {
-      std::printf("--status while the array runs:\n%s", status.out.c_str());
-      if (!test::Chromium().empty()) {
-        std::string dom;
-        EXPECT_TRUE(test::RenderInChromium(slurm_out / "summary.html", dir_->path() / "status_running.png", dom));
-        EXPECT_NE(dom.find("data-status=\"running\""), std::string::npos);
-      }
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  EXPECT_TRUE(saw_running) << "no scene was ever seen running";
+  EXPECT_TRUE(SawRunning(slurm_out, "")) << "no scene was ever seen running";
   ASSERT_TRUE(slurm.WaitForJob(job, 900)) << slurm.JobStates(job);
   const std::string states = slurm.JobStates(job);
   std::printf("slurm job %s:\n%s", job.c_str(), states.c_str());
@@ -211,6 +217,7 @@ TEST_F(BatchRun, LocalPoolAndSlurmGiveTheSameScenesAndARerunFinishesOnlyTheFixed
   EXPECT_NE(rerun.out.find("office is done (same inputs and options): skipped"), std::string::npos) << rerun.out;
   EXPECT_NE(ReadFileToString(slurm_out / "batch.sbatch").find("scenes=( hall )"), std::string::npos);
   const std::string job2 = JobId(rerun.out);
+  EXPECT_TRUE(SawRunning(slurm_out, "status_running.png")) << "the hall was never seen running";
   ASSERT_TRUE(slurm.WaitForJob(job2, 900)) << slurm.JobStates(job2);
   std::printf("slurm job %s (the rerun):\n%s", job2.c_str(), slurm.JobStates(job2).c_str());
   EXPECT_NE(slurm.JobStates(job2).find(job2 + "_0 COMPLETED 0:0"), std::string::npos);

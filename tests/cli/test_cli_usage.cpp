@@ -158,6 +158,9 @@ TEST(CliUsage, MeasureTheDemoRoom) {
   const auto again = RunCli({"measure", "--workspace", ws.string()});
   ASSERT_EQ(again.rc, 0) << again.out;
   EXPECT_NE(again.out.find("(resumed)"), std::string::npos) << again.out;
+  // Measured before the floor plans existed: the resumed stage draws them.
+  EXPECT_TRUE(fs::is_regular_file(ws / "metric" / "floor_plan.svg"));
+  EXPECT_TRUE(fs::is_regular_file(ws / "metric" / "floor_plan.dxf"));
   const auto room = ReadJson(ws / "metric" / "room.json");
   const auto truth = ReadJson(demo.scene / "truth.json")["room"];
   const double tw = std::min(truth["width"].get<double>(), truth["depth"].get<double>());
@@ -185,6 +188,10 @@ TEST(CliUsage, MeasureTheDemoRoom) {
   std::ifstream page(ws / "report.html");
   const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
   EXPECT_NE(html.find("<table id='room'>"), std::string::npos) << "the run report gains the room";
+  EXPECT_NE(html.find("<div id='floor-plan'><svg"), std::string::npos) << "and its floor plan, inlined";
+  char width_label[64];
+  std::snprintf(width_label, sizeof width_label, "%.2f m \u00b1 ", room["width"]["value"].get<double>());
+  EXPECT_NE(ReadFileToString(ws / "metric" / "floor_plan.svg").find(width_label), std::string::npos) << width_label;
   EXPECT_EQ(ReadJson(ws / "metric" / "room.json"), room) << "deterministic";
 }
 

@@ -1,0 +1,122 @@
+// The floor plan's geometry: sides classed by the wall they rest on, wall lengths, dimension
+// lines for the room's two principal spans outside the outline.
+#include <cmath>
+#include <cstdio>
+
+#include "metricsfm/error.hpp"
+#include "metricsfm/floorplan.hpp"
+
+namespace metricsfm {
+namespace {
+
+constexpr double kOnWall = 0.05;       // metres: a side whose ends are this close to a wall's plane lies on it
+constexpr double kDimensionGap = 0.5;  // metres between the outline and a dimension line
+
+// The wall whose plane holds both ends of a side, or nullptr.
+const WallMeasure* WallOf(const RoomMeasurements& room, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  for (const auto& w : room.walls)
+    if (std::fabs(w.normal.dot(a) - w.offset) < kOnWall && std::fabs(w.normal.dot(b) - w.offset) < kOnWall) return &w;
+  return nullptr;
+}
+
+std::string Metres(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f m", v);
+  return buf;
+}
+
+void Extend(FloorPlan& plan, const Eigen::Vector2d& p) {
+  plan.min = plan.min.cwiseMin(p);
+  plan.max = plan.max.cwiseMax(p);
+}
+
+// A dimension line for a span along `axis` (unit), placed beyond the outline on the side of -normal.
+void AddSpan(FloorPlan& plan, const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& axis,
+             const Eigen::Vector2d& normal, const Measurement& m) {
+  if (!m.known()) return;
+  double lo = INFINITY, hi = -INFINITY, below = INFINITY;
+  for (const auto& p : outline) {
+    lo = std::min(lo, axis.dot(p));
+    hi = std::max(hi, axis.dot(p));
+    below = std::min(below, normal.dot(p));
+  }
+  PlanDimension d;
+  d.a = lo * axis + below * normal;
+  d.b = hi * axis + below * normal;
+  d.line_a = d.a - kDimensionGap * normal;
+  d.line_b = d.b - kDimensionGap * normal;
+  d.label = PlanLabel(m);
+  plan.dimensions.push_back(d);
+  Extend(plan, d.line_a - 0.3 * normal);
+  Extend(plan, d.line_b - 0.3 * normal);
+}
+
+}  // namespace
+
+const char* PlanLayerName(PlanLayer layer) {
+  switch (layer) {
+    case PlanLayer::kWallSeen: return "WALLS";
+    case PlanLayer::kWallExtrapolated: return "WALLS_EXTRAPOLATED";
+    case PlanLayer::kOpenSide: return "OPEN_SIDES";
+    case PlanLayer::kDimension: return "DIMENSIONS";
+    case PlanLayer::kText: return "TEXT";
+  }
+  return "0";
+}
+
+std::string PlanLabel(const Measurement& m, const char* unit) {
+  if (!m.known()) return "";
+  char buf[64];
+  if (!std::isfinite(m.hi95))
+    std::snprintf(buf, sizeof buf, "at least %.2f %s", m.value, unit);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f %s +- %.2f", m.value, unit, (m.hi95 - m.lo95) / 2);
+  return buf;
+}
+
+FloorPlan BuildFloorPlan(const RoomMeasurements& room) {
+  if (room.outline.size() < 3) throw Error(ErrorKind::kBadInput, "floor plan: the room has no outline (no floor or walls measured)");
+  FloorPlan plan;
+  plan.min = plan.max = room.outline.front();
+  const std::size_t n = room.outline.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d a = room.outline[i], b = room.outline[(i + 1) % n];
+    const WallMeasure* wall = WallOf(room, a, b);
+    const PlanLayer layer = !wall ? PlanLayer::kOpenSide : wall->seen ? PlanLayer::kWallSeen : PlanLayer::kWallExtrapolated;
+    plan.lines.push_back({a, b, layer});
+    Extend(plan, a);
+    if (wall) {  // its length inside the room, along the side
+      const Eigen::Vector2d along = (b - a).normalized();
+      double angle = std::atan2(along.y(), along.x()) * 180 / M_PI;
+      if (angle > 90) angle -= 180;
+      if (angle <= -90) angle += 180;
+      plan.texts.push_back({(a + b) / 2 + 0.25 * wall->normal, 0.12, angle,
+                            Metres((b - a).norm()) + (wall->seen ? "" : " (extrapolated)")});
+    }
+  }
+  const double t = room.axis_deg * M_PI / 180;
+  const Eigen::Vector2d u(std::cos(t), std::sin(t)), v(-std::sin(t), std::cos(t));
+  // Which axis is the length: the outline's longer extent.
+  double u_lo = INFINITY, u_hi = -INFINITY, v_lo = INFINITY, v_hi = -INFINITY;
+  for (const auto& p : room.outline) {
+    u_lo = std::min(u_lo, u.dot(p));
+    u_hi = std::max(u_hi, u.dot(p));
+    v_lo = std::min(v_lo, v.dot(p));
+    v_hi = std::max(v_hi, v.dot(p));
+  }
+  const bool u_long = u_hi - u_lo >= v_hi - v_lo;
+  AddSpan(plan, room.outline, u, v, u_long ? room.length : room.width);
+  AddSpan(plan, room.outline, v, -u, u_long ? room.width : room.length);
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& p : room.outline) centre += p;
+  centre /= static_cast<double>(n);
+  if (room.floor_area.known())
+    plan.texts.push_back({centre, 0.16, 0, "floor " + PlanLabel(room.floor_area, "m2")});
+  if (room.ceiling_height.known())
+    plan.texts.push_back({centre - 0.3 * v, 0.12, 0, "ceiling " + PlanLabel(room.ceiling_height)});
+  if (!room.outline_complete)
+    plan.texts.push_back({centre + 0.3 * v, 0.12, 0, "part seen: the room goes on past the dotted sides"});
+  return plan;
+}
+
+}  // namespace metricsfm

@@ -1,0 +1,1 @@
+metricsfm_add_test(test_floor_plan SOURCES test_floor_plan.cpp DEPS metricsfm_floorplan)

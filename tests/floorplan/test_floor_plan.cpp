@@ -1,0 +1,153 @@
+// The floor plan: sides drawn by what they rest on, the spans' dimension lines with their
+// intervals, and the DXF read back by a minimal reader of our own (group code / value pairs), not
+// by dxflib that wrote it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "metricsfm/floorplan.hpp"
+#include "metricsfm/io/atomic_file.hpp"
+#include "support/test_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace metricsfm {
+namespace {
+
+Measurement Figure(double value, double half, bool bound = false) {
+  Measurement m;
+  m.value = value;
+  m.lo95 = bound ? value : value - half;
+  m.hi95 = bound ? NAN : value + half;
+  return m;
+}
+
+// A 5 x 3.5 m room turned by 20 degrees: three sides on walls (two seen, one extrapolated), one
+// side the floor's extent.
+RoomMeasurements TurnedRoom() {
+  RoomMeasurements r;
+  r.axis_deg = 20;
+  const double t = 20 * M_PI / 180;
+  const Eigen::Vector2d u(std::cos(t), std::sin(t)), v(-std::sin(t), std::cos(t)), o(1.0, -2.0);
+  r.outline = {o, o + 5.0 * u, o + 5.0 * u + 3.5 * v, o + 3.5 * v};
+  auto wall = [&](const Eigen::Vector2d& normal, const Eigen::Vector2d& on, bool seen) {
+    WallMeasure w;
+    w.normal = normal;
+    w.offset = normal.dot(on);
+    w.seen = seen;
+    r.walls.push_back(w);
+  };
+  wall(v, o, true);             // the side from corner 0 to 1
+  wall(-u, o + 5.0 * u, true);  // 1 to 2
+  wall(-v, o + 3.5 * v, false); // 2 to 3, extrapolated; 3 to 0 has no wall
+  r.length = Figure(5.0, 0.12);
+  r.width = Figure(3.5, 0.08, true);
+  r.floor_area = Figure(17.5, 0.9, true);
+  r.ceiling_height = Figure(2.6, 0.05);
+  return r;
+}
+
+TEST(FloorPlan, SidesAreDrawnByWhatTheyRestOnAndSpansCarryTheirIntervals) {
+  const FloorPlan plan = BuildFloorPlan(TurnedRoom());
+  ASSERT_EQ(plan.lines.size(), 4u);
+  EXPECT_EQ(plan.lines[0].layer, PlanLayer::kWallSeen);
+  EXPECT_EQ(plan.lines[1].layer, PlanLayer::kWallSeen);
+  EXPECT_EQ(plan.lines[2].layer, PlanLayer::kWallExtrapolated);
+  EXPECT_EQ(plan.lines[3].layer, PlanLayer::kOpenSide);
+  ASSERT_EQ(plan.dimensions.size(), 2u);
+  EXPECT_EQ(plan.dimensions[0].label, "5.00 m +- 0.12");  // the length, along the room's first axis
+  EXPECT_NEAR((plan.dimensions[0].b - plan.dimensions[0].a).norm(), 5.0, 1e-9);
+  EXPECT_EQ(plan.dimensions[1].label, "at least 3.50 m");
+  EXPECT_NEAR((plan.dimensions[1].b - plan.dimensions[1].a).norm(), 3.5, 1e-9);
+  for (const auto& d : plan.dimensions) {  // outside the room, parallel to what they measure
+    EXPECT_NEAR((d.line_a - d.a).norm(), 0.5, 1e-9);
+    EXPECT_NEAR((d.line_b - d.line_a).norm(), (d.b - d.a).norm(), 1e-9);
+  }
+  std::vector<std::string> texts;
+  for (const auto& t : plan.texts) texts.push_back(t.text);
+  EXPECT_NE(std::find(texts.begin(), texts.end(), "5.00 m (extrapolated)"), texts.end()) << ::testing::PrintToString(texts);
+  EXPECT_NE(std::find(texts.begin(), texts.end(), "ceiling 2.60 m +- 0.05"), texts.end());
+  EXPECT_NE(std::find(texts.begin(), texts.end(), "floor at least 17.50 m2"), texts.end());
+  RoomMeasurements none;
+  EXPECT_THROW(BuildFloorPlan(none), Error);
+}
+
+TEST(FloorPlan, SvgDrawsEveryLineAndLabel) {
+  const std::string svg = FloorPlanSvg(BuildFloorPlan(TurnedRoom()), "test room");
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("5.00 m \u00b1 0.12"), std::string::npos);
+  EXPECT_NE(svg.find("class='wall extrapolated'"), std::string::npos);
+  EXPECT_NE(svg.find("class='open'"), std::string::npos);
+  std::size_t lines = 0;
+  for (std::size_t p = 0; (p = svg.find("<line", p)) != std::string::npos; ++p) ++lines;
+  EXPECT_EQ(lines, 4u + 2 * 5 + 1);  // sides, 5 lines per dimension, the scale bar
+}
+
+// Group code / value pairs of an ASCII DXF, and the entities of its ENTITIES section.
+struct DxfEntity {
+  std::string type;
+  std::multimap<int, std::string> values;
+  double Real(int code) const { return std::stod(values.find(code)->second); }
+};
+struct Dxf {
+  std::map<std::string, std::string> header;  // $VARIABLE -> its first value
+  std::vector<DxfEntity> entities;
+};
+
+Dxf ReadDxf(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::pair<int, std::string>> pairs;
+  for (std::string code, value; std::getline(in, code) && std::getline(in, value);) {
+    if (!value.empty() && value.back() == '\r') value.pop_back();
+    pairs.emplace_back(std::stoi(code), value.substr(value.find_first_not_of(' ') == std::string::npos ? 0 : value.find_first_not_of(' ')));
+  }
+  Dxf d;
+  std::string section;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const auto& [code, value] = pairs[i];
+    if (code == 2 && i > 0 && pairs[i - 1] == std::pair<int, std::string>{0, "SECTION"}) section = value;
+    if (section == "HEADER" && code == 9 && i + 1 < pairs.size()) d.header[value] = pairs[i + 1].second;
+    if (section == "ENTITIES" && code == 0 && value != "ENDSEC") d.entities.push_back({value, {}});
+    else if (section == "ENTITIES" && !d.entities.empty()) d.entities.back().values.emplace(code, value);
+    if (code == 0 && value == "ENDSEC") section.clear();
+  }
+  return d;
+}
+
+TEST(FloorPlan, DxfReadsBackInMetresWithEveryWallOnItsLayer) {
+  test::TempDir tmp;
+  const RoomMeasurements room = TurnedRoom();
+  const FloorPlan plan = BuildFloorPlan(room);
+  WriteFloorPlanDxf(plan, tmp / "plan.dxf");
+  EXPECT_FALSE(fs::exists(tmp / "plan.dxf.tmp"));
+  const Dxf dxf = ReadDxf(tmp / "plan.dxf");
+  EXPECT_EQ(dxf.header.at("$INSUNITS"), "6");  // metres
+  EXPECT_EQ(dxf.header.at("$ACADVER"), "AC1015");
+  std::map<std::string, std::vector<const DxfEntity*>> by_layer;
+  for (const auto& e : dxf.entities) by_layer[e.values.find(8)->second].push_back(&e);
+  ASSERT_EQ(by_layer["WALLS"].size(), 2u);
+  ASSERT_EQ(by_layer["WALLS_EXTRAPOLATED"].size(), 1u);
+  ASSERT_EQ(by_layer["OPEN_SIDES"].size(), 1u);
+  for (std::size_t i = 0; i < 2; ++i) {  // the seen walls end at the outline's corners
+    const DxfEntity& line = *by_layer["WALLS"][i];
+    EXPECT_EQ(line.type, "LINE");
+    EXPECT_NEAR(line.Real(10), room.outline[i].x(), 1e-6);
+    EXPECT_NEAR(line.Real(20), room.outline[i].y(), 1e-6);
+    EXPECT_NEAR(line.Real(11), room.outline[i + 1].x(), 1e-6);
+    EXPECT_NEAR(line.Real(21), room.outline[i + 1].y(), 1e-6);
+  }
+  bool length_label = false;
+  for (const DxfEntity* e : by_layer["DIMENSIONS"])
+    if (e->type == "TEXT" && e->values.find(1)->second == "5.00 m %%p 0.12") {
+      length_label = true;
+      EXPECT_NEAR(e->Real(50), 20.0, 1e-6);  // along the room's axis, in degrees
+      EXPECT_NEAR(e->Real(40), 0.14, 1e-9);  // text height in metres
+    }
+  EXPECT_TRUE(length_label);
+  EXPECT_EQ(by_layer["DIMENSIONS"].size(), 2u * 6);  // 5 lines and a label per dimension
+}
+
+}  // namespace
+}  // namespace metricsfm
