@@ -1,5 +1,6 @@
 // scenes.csv: RFC 4180 records, a header naming the columns, one scene per row. Every row is
 // checked before any scene runs, and every problem is reported, so a user fixes the file once.
+#include <algorithm>
 #include <cctype>
 #include <cstdlib>
 #include <map>
@@ -78,8 +79,8 @@ std::string Trim(const std::string& s) {
 
 fs::path Resolve(const fs::path& base, const std::string& cell) {
   fs::path p(cell);
-  if (!cell.empty() && cell[0] == '~') {
-    if (const char* home = std::getenv("HOME")) p = fs::path(home) / cell.substr(cell.size() > 1 ? 2 : 1);
+  if (cell == "~" || cell.rfind("~/", 0) == 0) {  // the user's home, as a shell would expand it
+    if (const char* home = std::getenv("HOME")) p = fs::path(home) / cell.substr(std::min<std::size_t>(2, cell.size()));
   }
   if (p.is_relative()) p = base / p;
   return p.lexically_normal();

@@ -1,9 +1,11 @@
 // convert and info: the io stage on its own, for users moving files between tools, and the colmap found.
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 
 #include "commands.hpp"
 #include "metricsfm/error.hpp"
+#include "metricsfm/eval.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/pipeline/colmap_runner.hpp"
 
@@ -29,13 +31,13 @@ PointCloud ModelPoints(const Reconstruction& model) {
 }  // namespace
 
 void AddConvert(CLI::App& app, GlobalOptions&) {
-  auto* cmd = app.add_subcommand("convert", "Convert COLMAP models (.bin <-> .txt, points to PLY) and point clouds (PLY, PCD, XYZ)");
+  auto* cmd = app.add_subcommand("convert", "Convert COLMAP models (.bin <-> .txt, points to PLY) and point clouds (PLY, PCD, XYZ, LAS)");
   auto input = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
   auto format = std::make_shared<std::string>("bin");
   auto ply_format = std::make_shared<std::string>("binary");
   cmd->add_option("--input,-i", *input, "Model folder or point cloud file")->required();
-  cmd->add_option("--output,-o", *output, "Model folder, or .ply/.pcd/.xyz file")->required();
+  cmd->add_option("--output,-o", *output, "Model folder, or .ply/.pcd/.xyz/.las file")->required();
   cmd->add_option("--format", *format, "Model format when writing a folder: bin or txt")
       ->check(CLI::IsMember({"bin", "txt"}))->capture_default_str();
   cmd->add_option("--ply", *ply_format, "PLY encoding: binary, ascii or big-endian")
@@ -57,7 +59,9 @@ void AddConvert(CLI::App& app, GlobalOptions&) {
                   model.points3D.size(), out.c_str(), format->c_str());
       return;
     }
-    write_cloud(ReadPointCloud(in));
+    std::string ext = in.extension().string();
+    for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    write_cloud(ext == ".las" ? ReadLas(in) : ReadPointCloud(in));
   });
 }
 

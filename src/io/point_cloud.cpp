@@ -134,6 +134,7 @@ void WritePointCloud(const PointCloud& cloud, const fs::path& path) {
   if (ext == ".ply") return WritePly(cloud, path);
   if (ext == ".pcd") return WritePcd(cloud, path);
   if (ext == ".xyz" || ext == ".txt" || ext == ".pts") return WriteXyz(cloud, path);
+  if (ext == ".las") return WriteLas(cloud, path);
   throw Error(ErrorKind::kUsage, path.string() + ": unknown point cloud extension '" + ext + "'");
 }
 

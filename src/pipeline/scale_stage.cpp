@@ -17,14 +17,15 @@ void WriteScene(const ScaleInputs& in, const Similarity& input_to_out, const Sim
                 const fs::path& dir) {
   fs::create_directories(dir);
   if (in.model) WriteModel(TransformModel(*in.model, input_to_out), dir, ModelFormat::kBinary);
-  if (in.dense) WritePly(TransformCloud(*in.dense, input_to_out), dir / "fused.ply");
-  else WritePly(TransformCloud(in.scene->cloud, aligned_to_out), dir / "fused.ply");
+  const PointCloud cloud = in.dense ? TransformCloud(*in.dense, input_to_out) : TransformCloud(in.scene->cloud, aligned_to_out);
+  WritePly(cloud, dir / "fused.ply");
+  if (!cloud.empty()) WriteLas(cloud, dir / "fused.las");  // the same cloud for CloudCompare and BIM tools
   WritePly(TransformCloud(SegmentsCloud(in.scene->cloud, in.scene->segmentation), aligned_to_out), dir / "segments.ply");
 }
 
 void RemoveMetricFiles(const fs::path& dir) {
   std::error_code ec;
-  for (const char* f : {"cameras.bin", "images.bin", "points3D.bin", "fused.ply", "segments.ply"}) fs::remove(dir / f, ec);
+  for (const char* f : {"cameras.bin", "images.bin", "points3D.bin", "fused.ply", "fused.las", "segments.ply"}) fs::remove(dir / f, ec);
 }
 
 [[noreturn]] void Refuse(const std::string& reason) { throw Error(ErrorKind::kScaleUndetermined, reason); }
@@ -39,6 +40,8 @@ ScaleSummary Resumed(Workspace& ws, const Stopwatch& clock) {
   }
   summary.warnings = summary.transform.warnings;
   summary.resumed = true;
+  if (!fs::exists(ws.metric() / "fused.las") && fs::is_regular_file(ws.metric() / "fused.ply"))
+    WriteLas(ReadPly(ws.metric() / "fused.ply"), ws.metric() / "fused.las");  // a workspace from before the LAS
   summary.seconds = clock.Seconds();
   summary.metric_dir = ws.metric();
   ws.RecordResumed("scale");

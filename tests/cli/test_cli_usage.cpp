@@ -124,13 +124,24 @@ TEST(CliUsage, RunThenEvaluateAGeneratedRoom) {
   METRICSFM_REQUIRE_DEMO(demo);
   EXPECT_NE(demo.run.out.find("resumed: "), std::string::npos) << demo.run.out;
   for (const char* f : {"metric/cameras.bin", "metric/images.bin", "metric/points3D.bin", "metric/fused.ply",
-                        "metric/segments.ply", "metric/transform.json", "aligned/segments.json", "report.html"})
+                        "metric/fused.las", "metric/segments.ply", "metric/transform.json", "aligned/segments.json",
+                        "report.html"})
     EXPECT_TRUE(fs::is_regular_file(demo.ws / f)) << f;
   const auto transform = ReadJson(demo.ws / "metric" / "transform.json");
   for (const char* key : {"scale", "scale_sigma", "rotation", "translation", "matrix", "evidence"})
     EXPECT_TRUE(transform.contains(key)) << key;
 
   test::TempDir dir;
+  // The LAS beside the PLY is the same cloud: convert reads it back to PLY, point for point.
+  const auto las = RunCli({"convert", "-i", (demo.ws / "metric" / "fused.las").string(), "-o", (dir / "from_las.ply").string()});
+  ASSERT_EQ(las.rc, 0) << las.out;
+  const PointCloud ply = ReadPly(demo.ws / "metric" / "fused.ply"), back = ReadPly(dir / "from_las.ply");
+  ASSERT_EQ(back.size(), ply.size());
+  ASSERT_TRUE(back.has_colors());
+  for (std::size_t i = 0; i < ply.size(); i += 97) {
+    EXPECT_LT((back.positions[i] - ply.positions[i]).norm(), 1e-4f) << i;
+    EXPECT_EQ(back.colors[i], ply.colors[i]) << i;
+  }
   const auto eval = RunCli({"evaluate", "--workspace", demo.ws.string(), "--reference", (demo.scene / "scan.ply").string(),
                             "--reference-poses", (demo.scene / "truth.json").string(), "--out", (dir / "eval").string(),
                             "--quiet"});

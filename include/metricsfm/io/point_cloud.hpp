@@ -71,4 +71,8 @@ void WritePcd(const PointCloud& cloud, const std::filesystem::path& path);
 PointCloud ReadPointCloud(const std::filesystem::path& path);
 void WritePointCloud(const PointCloud& cloud, const std::filesystem::path& path);
 
+// ASPRS LAS 1.4, point data format 2 (positions at 0.1 mm, colour as 16-bit, an "intensity"
+// field when the cloud has one), written atomically. (LAS is read by eval's reference readers.)
+void WriteLas(const PointCloud& cloud, const std::filesystem::path& path);
+
 }  // namespace metricsfm
