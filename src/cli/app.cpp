@@ -34,6 +34,7 @@ void BuildApp(CLI::App& app, GlobalOptions& global) {
   AddAlign(app, global);
   AddScale(app, global);
   AddMeasure(app, global);
+  AddMesh(app, global);
   AddEvaluate(app, global);
   AddSynth(app, global);
   AddConvert(app, global);

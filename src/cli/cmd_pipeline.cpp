@@ -92,9 +92,14 @@ void AddRun(CLI::App& app, GlobalOptions& g) {
   auto* cmd = app.add_subcommand("run", "Photos or video in, metric model out: reconstruct, align, segment, scale, measure");
   auto rc = std::make_shared<ReconstructCommand>();
   auto sc = std::make_shared<ScaleCommand>();
+  auto mesh = std::make_shared<MeshOptions>();
+  auto with_mesh = std::make_shared<bool>(false);
   AddInputFlags(cmd, *rc);
   AddScaleFlags(cmd, *sc);
-  cmd->callback([rc, sc, &g] {
+  cmd->add_flag("--mesh", *with_mesh, "Also the surface mesh, WS/metric/mesh.ply (as metricsfm mesh)");
+  AddMeshFlags(cmd, *mesh);
+  cmd->callback([rc, sc, mesh, with_mesh, &g] {
+    mesh->Check();
     rc->Resolve(g);
     sc->force = rc->sparse.force;
     sc->Resolve(g);
@@ -105,6 +110,10 @@ void AddRun(CLI::App& app, GlobalOptions& g) {
     MeasureStageOptions measure;
     measure.force = rc->sparse.force;
     RunMeasureAndPrint(measure, ws);
+    if (*with_mesh) {
+      mesh->force = rc->sparse.force;
+      RunMeshAndPrint(*mesh, g, ws);
+    }
   });
 }
 

@@ -140,6 +140,36 @@ void AddMeasure(CLI::App& app, GlobalOptions& g) {
   });
 }
 
+void AddMeshFlags(CLI::App* cmd, MeshOptions& o) {
+  cmd->add_option("--mesh-depth", o.depth, "Poisson octree depth (finer surfaces need denser clouds)")->capture_default_str();
+  cmd->add_option("--mesh-trim", o.trim, "Poisson trim: faces on thinner sample density are cut")->capture_default_str();
+}
+
+void RunMeshAndPrint(MeshOptions options, const GlobalOptions& g, Workspace& ws) {
+  options.threads = g.threads;
+  options.colmap = g.colmap;
+  options.verbose = g.verbose;
+  const MeshSummary m = RunMesh(options, ws);
+  std::printf("mesh: %zu vertices, %zu faces; vertices to the cloud: median %.1f mm, p99 %.1f mm, %.2f %% beyond %.0f mm%s -> %s\n",
+              m.vertices, m.faces, m.median_distance_m * 1000, m.p99_distance_m * 1000, m.far_fraction * 100,
+              options.far_m * 1000, m.resumed ? " (resumed)" : "", m.mesh.c_str());
+}
+
+void AddMesh(CLI::App& app, GlobalOptions& g) {
+  auto* cmd = app.add_subcommand("mesh", "Surface mesh of the metric model (WS/metric/mesh.ply, COLMAP's Poisson mesher)");
+  auto o = std::make_shared<MeshOptions>();
+  cmd->add_flag("--force", o->force, "Recompute even when WS/metric/mesh.ply is current");
+  AddMeshFlags(cmd, *o);
+  cmd->callback([o, &g] {
+    if (g.workspace.empty()) throw Error(ErrorKind::kUsage, "give --workspace DIR");
+    g.Check();
+    o->Check();
+    const WorkspaceLease lease(g.workspace);
+    Workspace ws(g.workspace);
+    RunMeshAndPrint(*o, g, ws);
+  });
+}
+
 void AddAlign(CLI::App& app, GlobalOptions& g) {
   auto* cmd = app.add_subcommand(
       "align", "Gravity, floor and plane segments of a workspace, a COLMAP model or a point cloud (WS/aligned)");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "metricsfm/pipeline/measure_stage.hpp"
+#include "metricsfm/pipeline/mesh_stage.hpp"
 #include "metricsfm/pipeline/scale_stage.hpp"
 #include "metricsfm/pipeline/workspace_lease.hpp"
 
@@ -45,7 +46,12 @@ void RunAlignAndScale(ScaleCommand& command, const GlobalOptions& global, bool s
 // WS/metric/room.json from the workspace's metric model; prints the figures.
 void RunMeasureAndPrint(const MeasureStageOptions& options, Workspace& ws);
 
+// WS/metric/mesh.ply from the metric cloud; prints its size and its distance to the cloud.
+void AddMeshFlags(CLI::App* cmd, MeshOptions& options);  // --mesh-depth, --mesh-trim
+void RunMeshAndPrint(MeshOptions options, const GlobalOptions& global, Workspace& ws);
+
 void AddRun(CLI::App& app, GlobalOptions& global);
+void AddMesh(CLI::App& app, GlobalOptions& global);
 void AddMeasure(CLI::App& app, GlobalOptions& global);
 void AddReconstruct(CLI::App& app, GlobalOptions& global);
 void AddScale(CLI::App& app, GlobalOptions& global);

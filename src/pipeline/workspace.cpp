@@ -16,7 +16,7 @@ namespace metricsfm {
 
 const std::vector<std::string>& PipelineStages() {
   static const std::vector<std::string> stages = {"video", "ingest", "features", "matching", "mapping",
-                                                  "dense", "align",  "scale",    "measure", "evaluate"};
+                                                  "dense", "align",  "scale",    "measure", "evaluate", "mesh"};
   return stages;
 }
 

@@ -206,6 +206,30 @@ TEST(CliUsage, MeasureTheDemoRoom) {
   EXPECT_EQ(ReadJson(ws / "metric" / "room.json"), room) << "deterministic";
 }
 
+// metricsfm mesh --workspace ws/: a closed surface near the points. At COLMAP's defaults the mesh
+// of this room is empty; at ours it holds, and 97 % of its vertices lie within 5 cm of the cloud.
+TEST(CliUsage, MeshTheDemoRoom) {
+  METRICSFM_REQUIRE_DEMO(demo);
+  test::TempDir dir;
+  const fs::path ws = dir / "ws";
+  for (const char* p : {".metricsfm-workspace", "report.json", "metric/fused.ply", "metric/transform.json"}) {
+    fs::create_directories((ws / p).parent_path());
+    fs::copy_file(demo.ws / p, ws / p);
+  }
+  const auto mesh = RunCli({"mesh", "--workspace", ws.string()});
+  ASSERT_EQ(mesh.rc, 0) << mesh.out;
+  std::printf("%s", mesh.out.c_str());
+  const auto stage = ReadJson(ws / "report.json")["stages"]["mesh"];
+  EXPECT_GT(stage["faces"].get<double>(), 100000) << stage.dump();
+  EXPECT_LT(stage["median_vertex_distance_m"].get<double>(), 0.02) << stage.dump();
+  EXPECT_LT(stage["far_vertex_fraction"].get<double>(), 0.03) << stage.dump();
+  EXPECT_EQ(ReadPly(ws / "metric" / "mesh.ply").size(), static_cast<std::size_t>(stage["vertices"].get<double>()));
+  const auto again = RunCli({"mesh", "--workspace", ws.string()});
+  ASSERT_EQ(again.rc, 0) << again.out;
+  EXPECT_NE(again.out.find("(resumed)"), std::string::npos) << again.out;
+  EXPECT_EQ(RunCli({"mesh", "--workspace", ws.string(), "--mesh-depth", "99"}).rc, 2);
+}
+
 // metricsfm evaluate --workspace ws/ --reference scan.ply (no poses: the clouds are registered).
 TEST(CliUsage, EvaluateAgainstAScanOnly) {
   METRICSFM_REQUIRE_DEMO(demo);

@@ -50,6 +50,7 @@ class Workspace {
   std::filesystem::path unscaled() const { return root_ / "metric" / "unscaled"; }
   // measure
   std::filesystem::path room_json() const { return root_ / "metric" / "room.json"; }
+  std::filesystem::path mesh() const { return root_ / "metric" / "mesh.ply"; }
   std::filesystem::path floor_plan_svg() const { return root_ / "metric" / "floor_plan.svg"; }
   std::filesystem::path floor_plan_dxf() const { return root_ / "metric" / "floor_plan.dxf"; }
   // evaluate
