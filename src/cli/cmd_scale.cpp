@@ -2,6 +2,7 @@
 // point cloud) through the align stage into WS/aligned, then the scale stage into WS/metric.
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <filesystem>
 
 #include "commands.hpp"
@@ -121,6 +122,19 @@ void AddScale(CLI::App& app, GlobalOptions& g) {
   });
 }
 
+namespace {
+// A command on an existing workspace: --workspace required, held under its lease for `body`.
+void WithWorkspace(const GlobalOptions& g, const std::function<void(Workspace&)>& body) {
+  if (g.workspace.empty()) throw Error(ErrorKind::kUsage, "give --workspace DIR");
+  g.Check();
+  if (!std::filesystem::is_directory(g.workspace))  // nothing to measure, and no empty folder left behind
+    ThrowBadInput(g.workspace, "", "no such workspace: run 'metricsfm run' (or 'scale') into it first");
+  const WorkspaceLease lease(g.workspace);
+  Workspace ws(g.workspace);
+  body(ws);
+}
+}  // namespace
+
 void AddMeasure(CLI::App& app, GlobalOptions& g) {
   auto* cmd = app.add_subcommand("measure", "Room width, length, ceiling height, floor area and walls with 95 % intervals "
                                             "(WS/metric/room.json)");
@@ -131,12 +145,8 @@ void AddMeasure(CLI::App& app, GlobalOptions& g) {
   cmd->add_option("--min-wall-height", o->measure.min_wall_height_m, "Vertical segments spanning less height are furniture (m)")
       ->capture_default_str();
   cmd->callback([o, &g] {
-    if (g.workspace.empty()) throw Error(ErrorKind::kUsage, "give --workspace DIR");
-    g.Check();
     o->Check();
-    const WorkspaceLease lease(g.workspace);
-    Workspace ws(g.workspace);
-    RunMeasureAndPrint(*o, ws);
+    WithWorkspace(g, [&](Workspace& ws) { RunMeasureAndPrint(*o, ws); });
   });
 }
 
@@ -161,12 +171,8 @@ void AddMesh(CLI::App& app, GlobalOptions& g) {
   cmd->add_flag("--force", o->force, "Recompute even when WS/metric/mesh.ply is current");
   AddMeshFlags(cmd, *o);
   cmd->callback([o, &g] {
-    if (g.workspace.empty()) throw Error(ErrorKind::kUsage, "give --workspace DIR");
-    g.Check();
     o->Check();
-    const WorkspaceLease lease(g.workspace);
-    Workspace ws(g.workspace);
-    RunMeshAndPrint(*o, g, ws);
+    WithWorkspace(g, [&](Workspace& ws) { RunMeshAndPrint(*o, g, ws); });
   });
 }
 
