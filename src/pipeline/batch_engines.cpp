@@ -190,6 +190,10 @@ BatchSummary RunBatch(const BatchOptions& o) {
   const fs::path out = fs::absolute(o.out);
   const BatchFolder folder(out);
   std::error_code ec;
+  // A batch folder is one metricsfm made (its batch.json) or a new or empty one: a user's own
+  // folder is never written into.
+  if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && (fs::is_empty(out, ec) || fs::exists(folder.plan(), ec))))
+    ThrowBadInput(out.string(), "", "an existing folder that is not a batch folder (no batch.json): give a new or empty --out");
   fs::create_directories(out, ec);
   if (ec) ThrowBadInput(out.string(), "", "cannot create the batch folder: " + ec.message());
   for (const auto& s : manifest.scenes)

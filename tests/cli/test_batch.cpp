@@ -60,6 +60,15 @@ TEST(BatchCli, ABadManifestListsEveryRowProblemAndStartsNothing) {
                            "  row 5, reference: no such file", "  row 5, options: --matcher: sideways not in"})
     EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
   EXPECT_FALSE(fs::exists(tmp / "out"));
+
+  // A user's own folder as --out is refused, and nothing in it is touched.
+  Write(tmp / "scenes_ok.csv", "id,images\nroom,photos\n");
+  Write(tmp / "mine" / "summary.html", "my own page");
+  const auto mine = RunCli({"batch", "--manifest", (tmp / "scenes_ok.csv").string(), "--out", (tmp / "mine").string()});
+  EXPECT_EQ(mine.rc, 3) << mine.out;
+  EXPECT_NE(mine.out.find("not a batch folder"), std::string::npos) << mine.out;
+  EXPECT_EQ(ReadFileToString(tmp / "mine" / "summary.html"), "my own page");
+  EXPECT_FALSE(fs::exists(tmp / "mine" / "batch.json"));
 }
 
 TEST(BatchCli, SlurmDryRunWritesOneArrayScriptAndStatusReadsLocks) {
