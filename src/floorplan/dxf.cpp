@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "metricsfm/error.hpp"
-#include "metricsfm/floorplan.hpp"
+#include "drawing.hpp"
 
 namespace fs = std::filesystem;
 
@@ -75,16 +75,9 @@ void WriteEntities(DL_Dxf& dxf, DL_WriterA& dw, const FloorPlan& plan) {
   dw.sectionEntities();
   for (const auto& l : plan.lines) Line(dxf, dw, l.a, l.b, l.layer);
   for (const auto& d : plan.dimensions) {
-    const Eigen::Vector2d along = (d.b - d.a).normalized(), across = (d.line_a - d.a).normalized();
-    Line(dxf, dw, d.a + 0.05 * across, d.line_a + 0.1 * across, PlanLayer::kDimension);
-    Line(dxf, dw, d.b + 0.05 * across, d.line_b + 0.1 * across, PlanLayer::kDimension);
-    Line(dxf, dw, d.line_a, d.line_b, PlanLayer::kDimension);
-    for (const auto& end : {d.line_a, d.line_b})
-      Line(dxf, dw, end - 0.07 * (along + across), end + 0.07 * (along + across), PlanLayer::kDimension);
-    double angle = std::atan2(along.y(), along.x()) * 180 / M_PI;
-    if (angle > 90) angle -= 180;
-    if (angle <= -90) angle += 180;
-    Text(dxf, dw, (d.line_a + d.line_b) / 2 + 0.15 * across, 0.14, angle, d.label, PlanLayer::kDimension);
+    const floorplan::DimensionDrawing dd = floorplan::DrawDimension(d);
+    for (const auto& [a, b] : dd.lines) Line(dxf, dw, a, b, PlanLayer::kDimension);
+    Text(dxf, dw, dd.label_at, dd.kLabelHeight, dd.label_angle_deg, d.label, PlanLayer::kDimension);
   }
   for (const auto& t : plan.texts) Text(dxf, dw, t.at, t.height, t.angle_deg, t.text, PlanLayer::kText);
   dw.sectionEnd();

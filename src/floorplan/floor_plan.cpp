@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "drawing.hpp"
 #include "metricsfm/error.hpp"
-#include "metricsfm/floorplan.hpp"
 
 namespace metricsfm {
 namespace {
@@ -53,6 +53,31 @@ void AddSpan(FloorPlan& plan, const std::vector<Eigen::Vector2d>& outline, const
 
 }  // namespace
 
+namespace floorplan {
+
+double ReadableAngleDeg(const Eigen::Vector2d& along) {
+  double angle = std::atan2(along.y(), along.x()) * 180 / M_PI;
+  if (angle > 90) angle -= 180;
+  if (angle <= -90) angle += 180;
+  return angle;
+}
+
+DimensionDrawing DrawDimension(const PlanDimension& d) {
+  const Eigen::Vector2d along = (d.b - d.a).normalized(), across = (d.line_a - d.a).normalized();
+  const Eigen::Vector2d tick = 0.07 * (along + across);
+  DimensionDrawing out;
+  out.lines = {{{d.a + 0.05 * across, d.line_a + 0.1 * across},
+                {d.b + 0.05 * across, d.line_b + 0.1 * across},
+                {d.line_a, d.line_b},
+                {d.line_a - tick, d.line_a + tick},
+                {d.line_b - tick, d.line_b + tick}}};
+  out.label_at = (d.line_a + d.line_b) / 2 + 0.15 * across;
+  out.label_angle_deg = ReadableAngleDeg(along);
+  return out;
+}
+
+}  // namespace floorplan
+
 const char* PlanLayerName(PlanLayer layer) {
   switch (layer) {
     case PlanLayer::kWallSeen: return "WALLS";
@@ -87,10 +112,7 @@ FloorPlan BuildFloorPlan(const RoomMeasurements& room) {
     Extend(plan, a);
     if (wall) {  // its length inside the room, along the side
       const Eigen::Vector2d along = (b - a).normalized();
-      double angle = std::atan2(along.y(), along.x()) * 180 / M_PI;
-      if (angle > 90) angle -= 180;
-      if (angle <= -90) angle += 180;
-      plan.texts.push_back({(a + b) / 2 + 0.25 * wall->normal, 0.12, angle,
+      plan.texts.push_back({(a + b) / 2 + 0.25 * wall->normal, 0.12, floorplan::ReadableAngleDeg(along),
                             Metres((b - a).norm()) + (wall->seen ? "" : " (extrapolated)")});
     }
   }

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "metricsfm/floorplan.hpp"
+#include "drawing.hpp"
 
 namespace metricsfm {
 namespace {
@@ -73,16 +73,9 @@ std::string FloorPlanSvg(const FloorPlan& plan, const std::string& title, double
   s += "<rect x='0' y='0' width='" + F(w) + "' height='" + F(h) + "' fill='#fff'/>\n";
   for (const auto& l : plan.lines) s += f.Line(l.a, l.b, LineClass(l.layer));
   for (const auto& d : plan.dimensions) {
-    const Eigen::Vector2d along = (d.b - d.a).normalized(), across = (d.line_a - d.a).normalized();
-    s += f.Line(d.a + 0.05 * across, d.line_a + 0.1 * across, "dim");  // extension lines
-    s += f.Line(d.b + 0.05 * across, d.line_b + 0.1 * across, "dim");
-    s += f.Line(d.line_a, d.line_b, "dim");
-    for (const auto& end : {d.line_a, d.line_b})  // 45-degree ticks, as architects draw them
-      s += f.Line(end - 0.07 * (along + across), end + 0.07 * (along + across), "dim");
-    double angle = std::atan2(along.y(), along.x()) * 180 / M_PI;
-    if (angle > 90) angle -= 180;
-    if (angle <= -90) angle += 180;
-    s += "<g class='dimtext'>" + f.Text((d.line_a + d.line_b) / 2 + 0.15 * across, 0.14, angle, d.label) + "</g>";
+    const floorplan::DimensionDrawing dd = floorplan::DrawDimension(d);
+    for (const auto& [a, b] : dd.lines) s += f.Line(a, b, "dim");
+    s += "<g class='dimtext'>" + f.Text(dd.label_at, dd.kLabelHeight, dd.label_angle_deg, d.label) + "</g>";
   }
   for (const auto& t : plan.texts) s += f.Text(t.at, t.height, t.angle_deg, t.text);
   // A 1 m scale bar and the legend under the plan.

@@ -83,12 +83,6 @@ void RunLocal(const BatchOptions& o, const Plan& plan, const std::vector<std::st
   if (failure) std::rethrow_exception(failure);
 }
 
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 std::string SlurmScript(const BatchOptions& o, const Plan& plan, const std::vector<std::string>& ids) {
   const SlurmOptions& s = o.slurm;
   std::string array = "0-" + std::to_string(ids.size() - 1) + (o.jobs > 0 ? "%" + std::to_string(o.jobs) : "");
@@ -105,8 +99,8 @@ std::string SlurmScript(const BatchOptions& o, const Plan& plan, const std::vect
   for (const auto& id : ids) t += " " + id;  // ids are safe words (IsSafeSceneId)
   t += " )\n";
   const std::string threads = o.threads > 0 ? std::to_string(o.threads) : "\"${SLURM_CPUS_PER_TASK:-1}\"";
-  t += "exec " + Quote(plan.program.string()) + " --threads " + threads +
-       " batch --run-scene \"${scenes[$SLURM_ARRAY_TASK_ID]}\" --out " + Quote(out) + "\n";
+  t += "exec " + ShellQuote(plan.program.string()) + " --threads " + threads +
+       " batch --run-scene \"${scenes[$SLURM_ARRAY_TASK_ID]}\" --out " + ShellQuote(out) + "\n";
   return t;
 }
 

@@ -54,6 +54,11 @@ class SigintGuard {
   static inline struct sigaction previous_ {};
 };
 
+
+bool IsExecutable(const fs::path& p) { return fs::is_regular_file(p) && ::access(p.c_str(), X_OK) == 0; }
+
+}  // namespace
+
 std::string ShellQuote(const std::string& s) {
   if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%") == std::string::npos)
     return s;
@@ -61,10 +66,6 @@ std::string ShellQuote(const std::string& s) {
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
-
-bool IsExecutable(const fs::path& p) { return fs::is_regular_file(p) && ::access(p.c_str(), X_OK) == 0; }
-
-}  // namespace
 
 int RunProcess(const std::vector<std::string>& argv, const fs::path& log,
                const std::function<void(const std::string&)>& on_line,

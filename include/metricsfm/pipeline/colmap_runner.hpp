@@ -48,6 +48,9 @@ class ColmapRunner {
   ColmapInfo info_;
 };
 
+// `s` as a POSIX shell needs it typed: as is when it holds only safe characters, else single-quoted.
+std::string ShellQuote(const std::string& s);
+
 // Runs a program, returning its exit status; output goes line by line to `on_line` and the
 // file `log`. Exposed for tests of the process handling. Throws kInterrupted on Ctrl-C.
 int RunProcess(const std::vector<std::string>& argv, const std::filesystem::path& log,
