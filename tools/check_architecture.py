@@ -6,7 +6,8 @@ markers) and the build (the CMakeLists.txt under src/):
   libraries, and each depends only on libraries above it in the table (dependencies point down);
 - every #include of a file under src/ or include/ names a header of its own library or of a
   declared dependency; quoted includes are either "metricsfm/..." or a private header in the
-  including file's own folder (never "../", never another folder's private header);
+  including file's own folder (never "../", never another folder's private header), or a file
+  the build generates from one of that folder's sources (X_js.inc from X.js);
 - third-party headers appear only in the folders the table allows (PCL in geometry, segment and
   io's PCD reader, Ceres in refine, ...); public headers under include/metricsfm/ (but internal/)
   include only the standard library, Eigen and our public headers;
@@ -112,6 +113,12 @@ def third_party_of(name):
 USED_THIRD_PARTY = {}  # library -> third-party names its sources include
 
 
+def generated_here(folder, name):
+    """A file the build generates from one of this folder's sources: X_js.inc from X.js (a script
+    compiled in as a string literal)."""
+    return name.endswith("_js.inc") and os.path.exists(os.path.join(folder, name[: -len("_js.inc")] + ".js"))
+
+
 def check_file(path, lib, libs, allowed_third_party, public):
     rel = os.path.relpath(path, ROOT)
     own_deps = libs[lib][1] | {lib} if lib in libs else {lib}
@@ -129,7 +136,8 @@ def check_file(path, lib, libs, allowed_third_party, public):
                     problems.append(f"{where}: metricsfm_{lib} does not declare metricsfm_{owner}")
                 if public and name.startswith("metricsfm/internal/"):
                     problems.append(f"{where}: a public header includes an internal one")
-            elif "/" in name or not os.path.exists(os.path.join(os.path.dirname(path), name)):
+            elif "/" in name or not (os.path.exists(os.path.join(os.path.dirname(path), name)) or
+                                     generated_here(os.path.dirname(path), name)):
                 problems.append(f"{where}: not a header of this folder (another folder's private header?)")
             elif public:
                 problems.append(f"{where}: a public header includes a private one")

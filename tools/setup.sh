@@ -14,7 +14,7 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libexiv2-dev libheif-dev libdxflib-dev libtbb-dev
   libheif-examples ffmpeg
   clang
-  chromium
+  chromium libjs-three
   slurm-wlm munge
   python3
 )

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "cloud_view.hpp"
 #include "html.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/atomic_file.hpp"
@@ -193,7 +194,8 @@ std::string RenderRunReport(const RunReportInputs& in) {
   const json ev = ParseOptional(in.eval_json, "eval.json", problems);
   const json room = ParseOptional(in.room_json, "room.json", problems);
   std::string b = "<h1>metricsfm run report</h1><p>Workspace: <code>" + Escape(in.workspace) + "</code></p>";
-  b += ScaleSection(tr) + RoomSection(room) + FloorPlanSection(in.floor_plan_svg) + HeightsSection(seg, tr) + StagesSection(rep);
+  b += ScaleSection(tr) + RoomSection(room) + FloorPlanSection(in.floor_plan_svg) +
+       CloudViewSection(in.cloud, in.three_js, in.no_view_reason) + HeightsSection(seg, tr) + StagesSection(rep);
   if (ev.is_object()) {
     b += "<h2>Evaluation</h2><p>Scale error " + Num(Get(ev, "scale_error_pct"), "%+.2f") + " %, gravity error " + Num(Get(ev, "gravity_error_deg"), "%.2f") +
          " deg (details: <a href='eval/report.html'>eval/report.html</a>).</p>";

@@ -39,3 +39,8 @@ set_tests_properties(CliFuzz.FiveHundredArgumentVectors PROPERTIES TIMEOUT 600)
 metricsfm_add_test(test_batch SOURCES test_batch.cpp DEPS metricsfm_pipeline nlohmann_json::nlohmann_json
                    PROPERTIES TIMEOUT 1800)
 add_dependencies(test_batch metricsfm)
+
+# The demo room's run page in headless Chromium: the 3D view and a two-click measurement.
+metricsfm_add_test(test_report_view SOURCES test_report_view.cpp DEPS nlohmann_json::nlohmann_json
+                   PROPERTIES FIXTURES_REQUIRED cli_demo ENVIRONMENT METRICSFM_CLI_SHARED=${demo_dir})
+add_dependencies(test_report_view metricsfm)

@@ -1,11 +1,7 @@
 // Every command line of README.md's "Usage" block, run as a user runs it on generated rooms.
-// The demo room is reconstructed once (reconstruct, then run resuming it) into a shared folder,
-// and the tests read it or work on copies: under ctest, tests/cli/CMakeLists.txt makes that folder
-// a fixture (METRICSFM_CLI_SHARED) that one setup test builds for all the test processes.
-#include <fcntl.h>
+// The demo room is reconstructed once (support/demo_room.hpp) and the tests read it or work on
+// copies.
 #include <gtest/gtest.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -19,6 +15,7 @@
 #include "metricsfm/io.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "support/cli.hpp"
+#include "support/demo_room.hpp"
 #include "support/test_util.hpp"
 
 using namespace metricsfm;
@@ -33,70 +30,6 @@ nlohmann::json ReadJson(const fs::path& p) {
   if (!in) ADD_FAILURE() << p << " is absent";
   return in ? nlohmann::json::parse(in) : nlohmann::json::object();
 }
-
-fs::path SharedRoot() {
-  if (const char* e = std::getenv("METRICSFM_CLI_SHARED"); e && *e) return e;
-  // Run by hand: one folder per process, removed when it exits.
-  static const struct Owned {
-    fs::path path = fs::temp_directory_path() / ("metricsfm-test-cli-shared-" + std::to_string(::getpid()));
-    ~Owned() {
-      if (!std::getenv("METRICSFM_KEEP_TEST_DIRS")) fs::remove_all(path);
-    }
-  } owned;
-  return owned.path;
-}
-
-CliResult Recorded(const nlohmann::json& steps, const char* name) {
-  return {steps[name]["rc"].get<int>(), steps[name]["out"].get<std::string>()};
-}
-
-// The demo room (synth seed 1, preset demo: 30 images) and its workspace: `reconstruct`, then
-// `run` on the same workspace, which resumes the sparse and dense stages and adds the metric
-// model. Their exit codes and output are kept in steps.json, so that every test process sees them.
-struct Demo {
-  fs::path scene, ws;
-  CliResult reconstruct, run;
-  bool metric_after_reconstruct = false;
-};
-
-nlohmann::json BuildDemo(const fs::path& root) {
-  nlohmann::json steps;
-  auto record = [&](const char* name, const CliResult& r) { steps[name] = {{"rc", r.rc}, {"out", r.out}}; };
-  const std::string scene = (root / "scene").string(), ws = (root / "ws").string();
-  record("synth", RunCli({"synth", "--out", scene, "--seed", "1", "--preset", "demo", "--quiet"}));
-  record("reconstruct", RunCli({"reconstruct", "--images", scene + "/images", "--workspace", ws, "--quiet"}));
-  steps["metric_after_reconstruct"] = fs::exists(root / "ws" / "metric");
-  record("run", RunCli({"run", "--images", scene + "/images", "--workspace", ws, "--quiet"}));
-  std::ofstream(root / "steps.json.tmp") << steps.dump(1);
-  fs::rename(root / "steps.json.tmp", root / "steps.json");
-  return steps;
-}
-
-const Demo& SharedDemo() {
-  static const Demo demo = [] {
-    const fs::path root = SharedRoot();
-    fs::create_directories(root);
-    // Test processes started together: the first builds, the others wait for its steps.json.
-    const int lock = ::open((root / ".lock").c_str(), O_CREAT | O_RDWR, 0644);
-    ::flock(lock, LOCK_EX);
-    const nlohmann::json steps = fs::exists(root / "steps.json") ? ReadJson(root / "steps.json") : BuildDemo(root);
-    ::flock(lock, LOCK_UN);
-    ::close(lock);
-    Demo d{root / "scene", root / "ws", {}, {}, false};
-    d.reconstruct = Recorded(steps, "reconstruct");
-    d.run = Recorded(steps, "run");
-    d.metric_after_reconstruct = steps["metric_after_reconstruct"].get<bool>();
-    return d;
-  }();
-  return demo;
-}
-
-// The shared demo, asserting that its reconstruction and run succeeded.
-#define METRICSFM_REQUIRE_DEMO(var)                                   \
-  METRICSFM_REQUIRE_COLMAP();                                         \
-  const Demo& var = SharedDemo();                                     \
-  ASSERT_EQ(var.reconstruct.rc, 0) << var.reconstruct.out;            \
-  ASSERT_EQ(var.run.rc, 0) << var.run.out
 
 std::string Lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });

@@ -1,1 +1,3 @@
 metricsfm_add_test(test_report SOURCES test_report.cpp DEPS metricsfm_report metricsfm_eval nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+metricsfm_add_test(test_cloud_view SOURCES test_cloud_view.cpp DEPS metricsfm_report metricsfm_pipeline nlohmann_json::nlohmann_json)
+target_include_directories(test_cloud_view PRIVATE ${PROJECT_SOURCE_DIR}/src/report)

@@ -1,7 +1,7 @@
 # The one library the tests (and the benchmarks under bench/) share: temp dirs, data and colmap
 # checks, synthetic rooms and their truth, random transforms, scoring of dense clouds, Chromium.
 add_library(metricsfm_test_support STATIC
-  box_room.cpp chromium.cpp cli.cpp dense_score.cpp metric_case.cpp random_transforms.cpp
+  box_room.cpp chromium.cpp cli.cpp demo_room.cpp dense_score.cpp metric_case.cpp random_transforms.cpp
   scene_segments.cpp similarity_fit.cpp slurm.cpp synth_room.cpp test_util.cpp truth_model.cpp)
 target_compile_options(metricsfm_test_support PRIVATE ${METRICSFM_WARNINGS})
 # Tests include the helpers as "support/<name>.hpp".

@@ -1,6 +1,7 @@
 #include "support/chromium.hpp"
 
 #include <cstdlib>
+#include <fstream>
 
 #include "metricsfm/io/atomic_file.hpp"
 
@@ -25,6 +26,23 @@ bool RenderInChromium(const fs::path& page, const fs::path& png, std::string& do
   if (std::system((common + "--dump-dom '" + url + "' > " + dom_file.string() + " 2>/dev/null").c_str()) != 0) return false;
   dom = ReadFileToString(dom_file);
   return fs::exists(png);
+}
+
+std::string ProbeInChromium(const fs::path& page, const std::string& script, const fs::path& work) {
+  fs::create_directories(work);
+  const fs::path probe_page = work / "probe.html", dom_file = work / "probe.dom.html";
+  {
+    std::ofstream f(probe_page, std::ios::binary);
+    f << ReadFileToString(page) << "\n<script>\n" << script << "\n</script>\n";
+  }
+  const std::string command = "timeout 120 " + Chromium() + " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run " +
+                              "--user-data-dir=" + (work / "chromium-profile").string() + " --window-size=1000,1600 --dump-dom 'file://" +
+                              fs::absolute(probe_page).string() + "' > " + dom_file.string() + " 2>/dev/null";
+  if (std::system(command.c_str()) != 0) return "";
+  const std::string dom = ReadFileToString(dom_file);
+  const std::string open = "<pre id=\"probe\">";
+  const std::size_t a = dom.find(open), b = a == std::string::npos ? a : dom.find("</pre>", a);
+  return b == std::string::npos ? "" : dom.substr(a + open.size(), b - a - open.size());
 }
 
 }  // namespace metricsfm::test

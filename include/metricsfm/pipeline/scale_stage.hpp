@@ -4,6 +4,7 @@
 // WS/metric/unscaled/ and transform.json with the reason. Then WS/report.html.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -43,7 +44,13 @@ void WriteMetricModel(const ScaleInputs& inputs, const MetricResult& result, con
 void WriteScaleRefusal(const ScaleInputs& inputs, const MetricOptions& options, const std::string& reason,
                        const Workspace& ws);
 
-// WS/report.html from the workspace's JSON artifacts; returns its path.
-std::filesystem::path RunReport(const Workspace& ws);
+// WS/report.html from the workspace's artifacts (JSON files, the floor plan, and the metric
+// cloud for the 3D view, subsampled to max_view_points: 10 bytes a point in the page, so the
+// default keeps a page under about 15 MB); returns its path.
+struct ReportOptions {
+  std::size_t max_view_points = 1000000;
+  void Check() const;  // kUsage naming the option
+};
+std::filesystem::path RunReport(const Workspace& ws, const ReportOptions& options = {});
 
 }  // namespace metricsfm
