@@ -10,8 +10,8 @@ cd "$(dirname "$0")/.."
 rooms=${1:-10}
 first=${2:-1}
 out=${3:-bench/out/measure}
-bin=build/metricsfm
-[ -x "$bin" ] || { echo "build/metricsfm is not built (tools/setup.sh)" >&2; exit 6; }
+bin=${METRICSFM_BIN:-build/metricsfm}  # another build: METRICSFM_BIN=path
+[ -x "$bin" ] || { echo "$bin is not built (tools/setup.sh)" >&2; exit 6; }
 mkdir -p "$out"
 for ((s = first; s < first + rooms; s++)); do
   d="$out/seed$s"
@@ -68,3 +68,4 @@ print(f"95 % intervals covering the truth: {covered} of {total}" + (f" ({100 * c
 print(f"lower bounds (a side not seen): {bounds}, holding (lo95 <= truth): {bounds_held}")
 print(f"refused: {refused} of {rooms}")
 PY
+python3 "$(dirname "$0")/doors_score.py" "$out" "$first" "$rooms"

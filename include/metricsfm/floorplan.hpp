@@ -1,6 +1,6 @@
 // A room's floor plan from its measurements (docs/measure.md): the outline's sides drawn by what
 // they rest on (a wall seen, a wall extrapolated, the floor's extent where no wall was found),
-// each wall's length, and dimension lines for the width and the length with their 95 % intervals
+// each wall's length, the doors, and dimension lines for the width and the length with their 95 % intervals
 // ("4.21 m +- 0.06"). Drawn in metres in the metric model's frame, as SVG (WS/metric/floor_plan.svg)
 // and as DXF (floor_plan.dxf, through Debian's dxflib; $INSUNITS = metres, so CAD programs open it
 // at the right scale).
@@ -16,8 +16,11 @@
 namespace metricsfm {
 
 // Layers, as the DXF names them.
-enum class PlanLayer { kWallSeen, kWallExtrapolated, kOpenSide, kDimension, kText };
-const char* PlanLayerName(PlanLayer layer);  // "WALLS", "WALLS_EXTRAPOLATED", "OPEN_SIDES", "DIMENSIONS", "TEXT"
+// A door is its opening (a line across the wall's gap, drawn over the wall) and its leaf with
+// the leaf's swing (a quarter circle into the room), each labelled with its width.
+enum class PlanLayer { kWallSeen, kWallExtrapolated, kOpenSide, kDimension, kText, kDoorOpening, kDoor };
+// "WALLS", "WALLS_EXTRAPOLATED", "OPEN_SIDES", "DIMENSIONS", "TEXT", "DOOR_OPENINGS", "DOORS"
+const char* PlanLayerName(PlanLayer layer);
 
 struct PlanLine {
   Eigen::Vector2d a, b;

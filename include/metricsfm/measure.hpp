@@ -24,6 +24,19 @@ struct MeasureOptions {
   double full_view_fraction = 0.8;  // a wall seen over this share of its side is "seen"; less: extrapolated
   double floor_support_m = 0.3;     // a bounding wall needs floor points within this of it (not a wall seen
                                     // through a doorway)
+  // Doors: a floor-standing stretch of a bounding wall whose surface leaves the wall's plane (a
+  // leaf proud of it or set back in a reveal, an opening that shows what lies behind) between
+  // stretches of the plane itself. Widths are those of doors and double doors (DIN 18101: 0.635-
+  // 1.26 m leaves, plus frames); the part seen must reach door_min_top_m, above any cabinet.
+  double door_min_width_m = 0.6;
+  double door_max_width_m = 1.5;
+  double door_min_top_m = 1.4;
+  double door_plane_tolerance_m = 0.02;  // within this of the plane, a point is the wall itself
+  double door_max_proud_m = 0.08;        // a leaf and its frame stand at most this far into the room
+  // Window stereo fattens a surface nearer the cameras over the one behind it: a door's frame
+  // spreads over the wall beside it. The width's interval reaches this much lower at each edge
+  // (measured on generated rooms: doors read 7-17 cm wider than leaf and frame, docs/measure.md).
+  double door_edge_fattening_m = 0.08;
 
   void Check() const;               // kUsage naming the option
   OptionList ToList() const;
@@ -49,10 +62,20 @@ struct WallMeasure {
   bool seen = false;                // seen over full_view_fraction of its side
 };
 
+// A door in a bounding wall. Its width is the stretch off the wall's plane, frame included; its
+// height is measured where the wall was seen above it, else a lower bound (hi95 NaN).
+struct DoorMeasure {
+  int wall_segment = -1;            // the bounding wall it is in
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // on the floor, metric frame
+  std::string kind;                 // "leaf" (a surface in front of or behind the plane) or "opening" (seen through)
+  Measurement width, height;
+};
+
 struct RoomMeasurements {
   Measurement width, length;        // shorter and longer principal span
   Measurement ceiling_height, floor_area;
   std::vector<WallMeasure> walls;   // the bounding walls found, in outline order
+  std::vector<DoorMeasure> doors;   // in the bounding walls, by wall then along it
   std::vector<Eigen::Vector2d> outline;  // floor polygon, counter-clockwise, metric frame (metres)
   bool outline_complete = false;    // all four sides from walls (else the part seen)
   double axis_deg = 0;              // the room's first axis, degrees from the model's x axis

@@ -33,8 +33,9 @@ void WriteTables(DL_Dxf& dxf, DL_WriterA& dw) {
   };
   const Layer layers[] = {{PlanLayer::kWallSeen, 7, "CONTINUOUS"},  {PlanLayer::kWallExtrapolated, 8, "DASHED"},
                           {PlanLayer::kOpenSide, 1, "DASHED"},      {PlanLayer::kDimension, 5, "CONTINUOUS"},
-                          {PlanLayer::kText, 7, "CONTINUOUS"}};
-  dw.tableLayers(6);
+                          {PlanLayer::kText, 7, "CONTINUOUS"},      {PlanLayer::kDoorOpening, 3, "CONTINUOUS"},
+                          {PlanLayer::kDoor, 3, "CONTINUOUS"}};
+  dw.tableLayers(8);
   dxf.writeLayer(dw, DL_LayerData("0", 0), DL_Attributes("", 7, 0, "CONTINUOUS", 1.0));
   for (const auto& l : layers)
     dxf.writeLayer(dw, DL_LayerData(PlanLayerName(l.layer), 0), DL_Attributes("", l.colour, 0, l.linetype, 1.0));

@@ -78,6 +78,33 @@ DimensionDrawing DrawDimension(const PlanDimension& d) {
 
 }  // namespace floorplan
 
+namespace {
+
+// The opening across the wall, the leaf standing open at right angles from one jamb, its swing,
+// and "door 0.92 m +- 0.05" inside the room.
+void AddDoor(FloorPlan& plan, const RoomMeasurements& room, const DoorMeasure& d) {
+  const WallMeasure* wall = nullptr;
+  for (const auto& w : room.walls)
+    if (w.segment == d.wall_segment) wall = &w;
+  if (!wall || !d.width.known()) return;
+  const Eigen::Vector2d n = wall->normal, u(-n.y(), n.x());
+  const double r = d.width.value;
+  const Eigen::Vector2d hinge = d.centre - 0.5 * r * u, latch = d.centre + 0.5 * r * u;
+  plan.lines.push_back({hinge, latch, PlanLayer::kDoorOpening});
+  plan.lines.push_back({hinge, hinge + r * n, PlanLayer::kDoor});
+  constexpr int kArcSteps = 12;
+  for (int k = 0; k < kArcSteps; ++k) {
+    auto at = [&](int i) {
+      const double a = 0.5 * M_PI * i / kArcSteps;
+      return Eigen::Vector2d(hinge + r * (std::sin(a) * n + std::cos(a) * u));
+    };
+    plan.lines.push_back({at(k), at(k + 1), PlanLayer::kDoor});
+  }
+  plan.texts.push_back({d.centre + (r + 0.2) * n, 0.1, floorplan::ReadableAngleDeg(u), "door " + PlanLabel(d.width)});
+}
+
+}  // namespace
+
 const char* PlanLayerName(PlanLayer layer) {
   switch (layer) {
     case PlanLayer::kWallSeen: return "WALLS";
@@ -85,6 +112,8 @@ const char* PlanLayerName(PlanLayer layer) {
     case PlanLayer::kOpenSide: return "OPEN_SIDES";
     case PlanLayer::kDimension: return "DIMENSIONS";
     case PlanLayer::kText: return "TEXT";
+    case PlanLayer::kDoorOpening: return "DOOR_OPENINGS";
+    case PlanLayer::kDoor: return "DOORS";
   }
   return "0";
 }
@@ -116,6 +145,7 @@ FloorPlan BuildFloorPlan(const RoomMeasurements& room) {
                             Metres((b - a).norm()) + (wall->seen ? "" : " (extrapolated)")});
     }
   }
+  for (const DoorMeasure& d : room.doors) AddDoor(plan, room, d);
   const double t = room.axis_deg * M_PI / 180;
   const Eigen::Vector2d u(std::cos(t), std::sin(t)), v(-std::sin(t), std::cos(t));
   // Which axis is the length: the outline's longer extent.

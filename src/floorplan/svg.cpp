@@ -55,6 +55,8 @@ const char* LineClass(PlanLayer layer) {
     case PlanLayer::kWallSeen: return "wall";
     case PlanLayer::kWallExtrapolated: return "wall extrapolated";
     case PlanLayer::kOpenSide: return "open";
+    case PlanLayer::kDoorOpening: return "opening";
+    case PlanLayer::kDoor: return "door";
     default: return "dim";
   }
 }
@@ -63,12 +65,12 @@ const char* LineClass(PlanLayer layer) {
 
 std::string FloorPlanSvg(const FloorPlan& plan, const std::string& title, double px_per_m) {
   const Frame f{plan, px_per_m};
-  const double w = std::max(560.0, (plan.max.x() - plan.min.x()) * px_per_m + 2 * kMargin);  // the legend fits
+  const double w = std::max(620.0, (plan.max.x() - plan.min.x()) * px_per_m + 2 * kMargin);  // the legend fits
   const double h = (plan.max.y() - plan.min.y()) * px_per_m + 2 * kMargin + 40;
   std::string s = "<?xml version='1.0' encoding='UTF-8'?>\n<svg xmlns='http://www.w3.org/2000/svg' width='" + F(w) +
                   "' height='" + F(h) + "' viewBox='0 0 " + F(w) + " " + F(h) + "'>\n<title>" + Escape(title) + "</title>\n";
   s += "<style>line{stroke-linecap:round}.wall{stroke:#222;stroke-width:6}.extrapolated{stroke:#777;stroke-dasharray:14 8}"
-       ".open{stroke:#c62828;stroke-width:2;stroke-dasharray:3 6}.dim{stroke:#2d4f80;stroke-width:1}"
+       ".open{stroke:#c62828;stroke-width:2;stroke-dasharray:3 6}.opening{stroke:#fff;stroke-width:8}.door{stroke:#8a5a2b;stroke-width:1.5}.dim{stroke:#2d4f80;stroke-width:1}"
        "text{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;fill:#222}.dimtext{fill:#2d4f80}</style>\n";
   s += "<rect x='0' y='0' width='" + F(w) + "' height='" + F(h) + "' fill='#fff'/>\n";
   for (const auto& l : plan.lines) s += f.Line(l.a, l.b, LineClass(l.layer));
@@ -83,7 +85,7 @@ std::string FloorPlanSvg(const FloorPlan& plan, const std::string& title, double
   s += "<line class='wall' x1='" + F(x0) + "' y1='" + F(y) + "' x2='" + F(x0 + px_per_m) + "' y2='" + F(y) + "' style='stroke-width:3'/>";
   s += "<text x='" + F(x0 + px_per_m + 8) + "' y='" + F(y + 4) + "' font-size='12'>1 m</text>";
   s += "<text x='" + F(x0) + "' y='" + F(y + 20) +
-       "' font-size='12'>solid: wall seen; dashed: extrapolated; red dots: no wall found (the part seen)</text>\n";
+       "' font-size='12'>solid: wall seen; dashed: extrapolated; red dots: no wall found (the part seen); brown: doors</text>\n";
   return s + "</svg>\n";
 }
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "doors.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/geometry/plane_analysis.hpp"
 #include "metricsfm/measure.hpp"
@@ -317,6 +318,7 @@ RoomMeasurements MeasureRoom(const RoomInputs& in, const MeasureOptions& o) {
   r.length = a_shorter ? mb : ma;
   r.ceiling_height = CeilingHeight(ceiling_z, floor_z, in.scale_rel_sigma);
   r.floor_area = FloorArea(sa, sb, floor_xy, in.scale_rel_sigma);
+  r.doors = measure_internal::FindDoors(in, r.walls, o);
   if (walls.empty())
     r.warnings.push_back("no walls found (vertical segments reaching " +
                          Format("%.1f m, spanning %.1f m of height and %.1f m along the floor", o.min_wall_top_m,
@@ -337,6 +339,12 @@ void MeasureOptions::Check() const {
   CheckRange("MeasureOptions.manhattan_tolerance_deg", manhattan_tolerance_deg, 0.1, 44.9);
   CheckRange("MeasureOptions.full_view_fraction", full_view_fraction, 0.01, 1.0);
   CheckNonNegative("MeasureOptions.floor_support_m", floor_support_m);
+  CheckPositive("MeasureOptions.door_min_width_m", door_min_width_m);
+  CheckRange("MeasureOptions.door_max_width_m", door_max_width_m, door_min_width_m, 10.0);
+  CheckPositive("MeasureOptions.door_min_top_m", door_min_top_m);
+  CheckRange("MeasureOptions.door_plane_tolerance_m", door_plane_tolerance_m, 0.001, 0.5);
+  CheckRange("MeasureOptions.door_max_proud_m", door_max_proud_m, door_plane_tolerance_m, 0.5);
+  CheckNonNegative("MeasureOptions.door_edge_fattening_m", door_edge_fattening_m);
 }
 
 OptionList MeasureOptions::ToList() const {
@@ -346,7 +354,13 @@ OptionList MeasureOptions::ToList() const {
       .Add("min_wall_length_m", min_wall_length_m)
       .Add("manhattan_tolerance_deg", manhattan_tolerance_deg)
       .Add("full_view_fraction", full_view_fraction)
-      .Add("floor_support_m", floor_support_m);
+      .Add("floor_support_m", floor_support_m)
+      .Add("door_min_width_m", door_min_width_m)
+      .Add("door_max_width_m", door_max_width_m)
+      .Add("door_min_top_m", door_min_top_m)
+      .Add("door_plane_tolerance_m", door_plane_tolerance_m)
+      .Add("door_max_proud_m", door_max_proud_m)
+      .Add("door_edge_fattening_m", door_edge_fattening_m);
 }
 
 }  // namespace metricsfm

@@ -35,6 +35,10 @@ void WriteRoomJson(const fs::path& file, const RoomMeasurements& room, double sc
     j["walls"].push_back({{"segment", w.segment}, {"normal", {w.normal.x(), w.normal.y()}}, {"offset", w.offset},
                           {"length", w.length}, {"seen_length", w.seen_length}, {"seen_fraction", w.seen_fraction},
                           {"rms", w.rms}, {"basis", w.seen ? "seen" : "extrapolated"}});
+  j["doors"] = ordered_json::array();
+  for (const auto& d : room.doors)
+    j["doors"].push_back({{"wall_segment", d.wall_segment}, {"centre", {d.centre.x(), d.centre.y()}}, {"kind", d.kind},
+                          {"width", FigureJson(d.width)}, {"height", FigureJson(d.height)}});
   j["scale"] = {{"value", scale}, {"sigma", scale_sigma}};
   j["warnings"] = room.warnings;
   json_util::WriteJsonFile(file, j, 2);

@@ -154,6 +154,29 @@ std::string WarningsSection(const json& rep, std::vector<std::string> warnings) 
   return b;
 }
 
+// "0.92 m [0.87, 0.97]", "at least 1.65 m", or "unknown".
+std::string FigureText(const json& f) {
+  using report::Num;
+  const double v = Get(f, "value"), lo = Get(f, "lo95"), hi = Get(f, "hi95");
+  if (!std::isfinite(v)) return "unknown";
+  return std::isfinite(hi) ? Num(v, "%.2f") + " m [" + Num(lo, "%.2f") + ", " + Num(hi, "%.2f") + "]" : "at least " + Num(v, "%.2f") + " m";
+}
+
+std::string DoorsTable(const json& room) {
+  using report::Escape;
+  if (!room.contains("doors") || !room["doors"].is_array()) return "";
+  if (room["doors"].empty()) return "<p id='doors'>No doors found in the bounding walls.</p>";
+  std::string b = "<table id='doors'><tr><th>door</th><th>in wall</th><th>kind</th><th>width (95 %)</th><th>height (95 %)</th><th>basis</th></tr>";
+  int k = 0;
+  for (const auto& d : room["doors"]) {
+    const json w = d.value("width", json()), h = d.value("height", json());
+    b += "<tr><td>" + std::to_string(++k) + "</td><td>segment " + std::to_string(d.value("wall_segment", -1)) + "</td><td>" +
+         Escape(d.value("kind", "")) + "</td><td>" + FigureText(w) + "</td><td>" + FigureText(h) + "</td><td>" +
+         Escape(w.is_object() ? w.value("basis", "") : "") + "; " + Escape(h.is_object() ? h.value("basis", "") : "") + "</td></tr>";
+  }
+  return b + "</table>";
+}
+
 // The room's figures as measure wrote them: value, 95 % interval (or "at least"), basis.
 std::string RoomSection(const json& room) {
   using namespace report;
@@ -171,7 +194,7 @@ std::string RoomSection(const json& room) {
     b += "<tr><td>" + std::string(key) + "</td><td>" + value + "</td><td>" + interval + "</td><td>" +
          Escape(f.is_object() ? f.value("basis", "") : "") + "</td></tr>";
   }
-  return b + "</table>";
+  return b + "</table>" + DoorsTable(room);
 }
 
 // The floor plan's SVG inlined (without its XML declaration) so that the page stays one file.

@@ -127,6 +127,17 @@ TEST(CliUsage, MeasureTheDemoRoom) {
   }
   EXPECT_TRUE(room["outline_complete"].get<bool>());
   EXPECT_EQ(room["walls"].size(), 4u);
+  // The room's one door: its leaf and frame (7 cm each side) off the wall, the interval holding them.
+  ASSERT_TRUE(room["doors"].is_array());
+  double door_w = 0;
+  const auto objects = ReadJson(demo.scene / "truth.json")["objects"];
+  for (const auto& o : objects)
+    if (o["class"] == "door") door_w = 2 * o["parts"][0]["half_size"][0].get<double>() + 2 * 0.07;
+  ASSERT_EQ(room["doors"].size(), 1u) << room["doors"].dump();
+  std::printf("demo room door: %.3f [%.3f, %.3f] against %.3f\n", room["doors"][0]["width"]["value"].get<double>(),
+              room["doors"][0]["width"]["lo95"].get<double>(), room["doors"][0]["width"]["hi95"].get<double>(), door_w);
+  EXPECT_LE(room["doors"][0]["width"]["lo95"].get<double>(), door_w);
+  EXPECT_GE(room["doors"][0]["width"]["hi95"].get<double>(), door_w);
   const auto forced = RunCli({"measure", "--workspace", ws.string(), "--force", "--quiet"});
   ASSERT_EQ(forced.rc, 0) << forced.out;
   std::ifstream page(ws / "report.html");

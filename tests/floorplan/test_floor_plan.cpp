@@ -149,5 +149,47 @@ TEST(FloorPlan, DxfReadsBackInMetresWithEveryWallOnItsLayer) {
   EXPECT_EQ(by_layer["DIMENSIONS"].size(), 2u * 6);  // 5 lines and a label per dimension
 }
 
+// A 0.9 m door in the first wall: its opening across the wall, the leaf and its swing inside the
+// room within the leaf's reach, its label; and the same on the DXF's door layers.
+TEST(FloorPlan, ADoorIsItsOpeningItsLeafAndItsSwing) {
+  test::TempDir tmp;
+  RoomMeasurements room = TurnedRoom();
+  room.walls[0].segment = 10;
+  const Eigen::Vector2d o = room.outline[0], u = (room.outline[1] - o).normalized(), v = room.walls[0].normal;
+  DoorMeasure door;
+  door.wall_segment = 10;
+  door.centre = o + 2.0 * u;
+  door.width = Figure(0.9, 0.05);
+  room.doors.push_back(door);
+  const FloorPlan plan = BuildFloorPlan(room);
+  std::vector<PlanLine> opening, leaf;
+  for (const auto& l : plan.lines) {
+    if (l.layer == PlanLayer::kDoorOpening) opening.push_back(l);
+    if (l.layer == PlanLayer::kDoor) leaf.push_back(l);
+  }
+  ASSERT_EQ(opening.size(), 1u);
+  const Eigen::Vector2d hinge = opening[0].a, latch = opening[0].b;
+  EXPECT_NEAR(std::min((hinge - (o + 1.55 * u)).norm(), (hinge - (o + 2.45 * u)).norm()), 0, 1e-9);
+  EXPECT_NEAR((latch - hinge).norm(), 0.9, 1e-9);
+  EXPECT_NEAR(u.dot(latch - hinge) * u.dot(hinge - latch), -0.81, 1e-9) << "across the wall, along it";
+  ASSERT_EQ(leaf.size(), 13u);  // the leaf and 12 steps of its swing
+  EXPECT_NEAR((leaf[0].b - (hinge + 0.9 * v)).norm(), 0, 1e-9) << "the leaf stands open at right angles";
+  EXPECT_NEAR((leaf[1].a - latch).norm(), 0, 1e-9) << "the swing starts where the door closes";
+  EXPECT_NEAR((leaf.back().b - leaf[0].b).norm(), 0, 1e-9) << "and ends at the open leaf";
+  for (const auto& l : leaf)
+    for (const Eigen::Vector2d& p : {l.a, l.b}) {
+      EXPECT_GE(v.dot(p - o), -1e-9) << "the door swings into the room";
+      EXPECT_LE((p - hinge).norm(), 0.9 + 1e-9) << "within the leaf's reach of its hinge";
+    }
+  bool label = false;
+  for (const auto& t : plan.texts) label |= t.text == "door 0.90 m +- 0.05";
+  EXPECT_TRUE(label);
+  WriteFloorPlanDxf(plan, tmp / "plan.dxf");
+  std::map<std::string, int> by_layer;
+  for (const auto& e : ReadDxf(tmp / "plan.dxf").entities) ++by_layer[e.values.find(8)->second];
+  EXPECT_EQ(by_layer["DOOR_OPENINGS"], 1);
+  EXPECT_EQ(by_layer["DOORS"], 13);
+}
+
 }  // namespace
 }  // namespace metricsfm

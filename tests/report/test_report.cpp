@@ -149,10 +149,14 @@ TEST(RunReport, RoomFiguresWithTheirIntervalsOrWhatIsMissing) {
   in.room_json = R"J({"width": {"value": 4.384, "lo95": 4.166, "hi95": 4.603, "basis": "between two walls (segments 3 and 5)"},
                      "length": {"value": 5.2, "lo95": 5.01, "hi95": null, "basis": "at least: the floor's extent"},
                      "ceiling_height": {"value": null, "lo95": null, "hi95": null, "basis": "unknown: the ceiling was not seen"},
-                     "floor_area": {"value": 22.058, "lo95": 19.864, "hi95": 24.252, "basis": "the rectangle <of> walls"}})J";
+                     "floor_area": {"value": 22.058, "lo95": 19.864, "hi95": 24.252, "basis": "the rectangle <of> walls"},
+                     "doors": [{"wall_segment": 4, "centre": [2.44, 1.37], "kind": "leaf",
+                                "width": {"value": 1.0256, "lo95": 0.9607, "hi95": 1.0904, "basis": "the wall's plane on both sides"},
+                                "height": {"value": 1.646, "lo95": 1.564, "hi95": null, "basis": "at least: seen to 1.65 m"}}]})J";
   const std::string page = RenderRunReport(in);
   for (const char* s : {"<table id='room'>", "4.38 m", "[4.17, 4.60]", "at least 5.01", "unknown", "the ceiling was not seen",
-                        "22.06 m2", "[19.86, 24.25]", "the rectangle &lt;of&gt; walls"})
+                        "22.06 m2", "[19.86, 24.25]", "the rectangle &lt;of&gt; walls", "<table id='doors'>", "segment 4",
+                        "1.03 m [0.96, 1.09]", "at least 1.65 m"})
     EXPECT_TRUE(Contains(page, s)) << s;
   in.room_json = "{not json";
   EXPECT_TRUE(Contains(RenderRunReport(in), "room.json is not readable JSON"));
