@@ -153,6 +153,8 @@ void AddMeasure(CLI::App& app, GlobalOptions& g) {
 void AddMeshFlags(CLI::App* cmd, MeshOptions& o) {
   cmd->add_option("--mesh-depth", o.depth, "Poisson octree depth (finer surfaces need denser clouds)")->capture_default_str();
   cmd->add_option("--mesh-trim", o.trim, "Poisson trim: faces on thinner sample density are cut")->capture_default_str();
+  cmd->add_option("--mesh-spacing", o.sample_spacing_m, "Poisson samples: one per voxel of this edge in metres (0: every point)")
+      ->capture_default_str();
 }
 
 void RunMeshAndPrint(MeshOptions options, const GlobalOptions& g, Workspace& ws) {

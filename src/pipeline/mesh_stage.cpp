@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/geometry/kdtree.hpp"
@@ -49,18 +50,57 @@ void CheckAgainstCloud(const PointCloud& mesh_vertices, const PointCloud& cloud,
   s.p99_distance_m = d.empty() ? 0 : d[std::min(d.size() - 1, d.size() * 99 / 100)];
 }
 
+// One sample per `spacing` voxel: the centroid of its points, their mean colour and normal (the
+// normals all face the cameras that saw them, so they agree within a voxel).
+PointCloud VoxelSamples(const PointCloud& cloud, double spacing) {
+  struct Sum {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::Zero(), c = Eigen::Vector3d::Zero();
+    int count = 0;
+  };
+  std::unordered_map<std::uint64_t, Sum> voxels;
+  voxels.reserve(cloud.size());
+  std::vector<std::uint64_t> order;  // first appearance: the same cloud gives the same samples
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d p = cloud.positions[i].cast<double>();
+    std::uint64_t key = 0;
+    for (int k = 0; k < 3; ++k) key = key * 2097152u + static_cast<std::uint64_t>(std::floor(p[k] / spacing) + 1048576.0) % 2097152u;
+    auto [it, fresh] = voxels.try_emplace(key);
+    if (fresh) order.push_back(key);
+    Sum& v = it->second;
+    v.x += p;
+    v.n += cloud.normals[i].cast<double>();
+    if (cloud.has_colors()) v.c += Eigen::Vector3d(cloud.colors[i][0], cloud.colors[i][1], cloud.colors[i][2]);
+    ++v.count;
+  }
+  PointCloud out;
+  out.reserve(order.size());
+  for (std::uint64_t key : order) {
+    const Sum& v = voxels[key];
+    if (v.n.squaredNorm() == 0) continue;  // normals that cancel: no orientation to give Poisson
+    out.positions.push_back((v.x / v.count).cast<float>());
+    out.normals.push_back(v.n.normalized().cast<float>());
+    if (cloud.has_colors()) {
+      const Eigen::Vector3d c = v.c / v.count;
+      out.colors.push_back({static_cast<std::uint8_t>(std::lround(c.x())), static_cast<std::uint8_t>(std::lround(c.y())),
+                            static_cast<std::uint8_t>(std::lround(c.z()))});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 void MeshOptions::Check() const {
   CheckRange("--mesh-depth", depth, 5, 14);
   CheckRange("--mesh-trim", trim, 0.0, 20.0);
   CheckPositive("MeshOptions.far_m", far_m);
+  CheckNonNegative("--mesh-spacing", sample_spacing_m);
   CheckThreads("--threads", threads);
 }
 
 OptionList MeshOptions::ToList() const {
   OptionList l;
-  l.Add("depth", depth).Add("trim", trim).Add("far_m", far_m);
+  l.Add("depth", depth).Add("trim", trim).Add("far_m", far_m).Add("sample_spacing_m", sample_spacing_m);
   return l;
 }
 
@@ -80,13 +120,15 @@ MeshSummary RunMesh(const MeshOptions& o, Workspace& ws) {
     s.resumed = true;
   } else {
     ws.ClearStage("mesh");
-    const fs::path tmp = ws.metric() / "mesh.tmp.ply";
-    TempFiles temp({tmp});
+    const fs::path tmp = ws.metric() / "mesh.tmp.ply", samples = ws.metric() / "mesh_samples.tmp.ply";
+    TempFiles temp({tmp, samples});
+    if (o.sample_spacing_m > 0) WritePly(VoxelSamples(cloud, o.sample_spacing_m), samples);
     const ColmapRunner colmap(ws.log_dir(), o.colmap);
     ColmapRunOptions run;
     run.echo = o.verbose;
     colmap.Run("poisson_mesher", "poisson_mesher",
-               {"--input_path", cloud_file.string(), "--output_path", tmp.string(), "--PoissonMeshing.depth",
+               {"--input_path", (o.sample_spacing_m > 0 ? samples : cloud_file).string(), "--output_path", tmp.string(),
+                "--PoissonMeshing.depth",
                 std::to_string(o.depth), "--PoissonMeshing.trim", std::to_string(o.trim),
                 "--PoissonMeshing.num_threads", std::to_string(EffectiveThreads(o.threads))},
                run);
@@ -95,6 +137,8 @@ MeshSummary RunMesh(const MeshOptions& o, Workspace& ws) {
                                                         std::to_string(o.depth) + ", trim " + std::to_string(o.trim) +
                                                         " (lower --mesh-trim; log: " + (ws.log_dir() / "poisson_mesher.log").string() + ")");
     fs::rename(tmp, ws.mesh());
+    std::error_code ec;
+    fs::remove(samples, ec);
     temp.Commit();
   }
   s.faces = FaceCount(ws.mesh());

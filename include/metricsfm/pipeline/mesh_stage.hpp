@@ -19,6 +19,9 @@ struct MeshOptions {
   int depth = 10;        // --mesh-depth: the Poisson octree's depth (PoissonMeshing.depth)
   double trim = 7;       // --mesh-trim: faces on sample density below this go (PoissonMeshing.trim)
   double far_m = 0.05;   // a vertex farther than this from every point counts as invented
+  // --mesh-spacing: Poisson gets one sample per voxel of this edge (0: every point). The stereo's
+  // points are ~1 cm noisy, so samples closer than 2 cm add time, not detail (docs/measure.md).
+  double sample_spacing_m = 0.02;
   bool force = false;
   int threads = 0;
   std::string colmap;
