@@ -2,7 +2,7 @@
 #   common <- io <- stages (estimators) <- pipeline (workspace, colmap runner, controllers) <- cli.
 # tools/check_architecture.sh checks that every include is declared here.
 metricsfm_add_stage(common SOURCES common/error.cpp common/progress.cpp common/similarity.cpp common/threads.cpp
-                                   common/options.cpp common/temp_files.cpp
+                                   common/options.cpp common/temp_files.cpp common/peak_memory.cpp
   DEPS Eigen3::Eigen Threads::Threads)
 
 metricsfm_add_stage(io

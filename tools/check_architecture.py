@@ -30,7 +30,7 @@ THIRD_PARTY = {
 }
 POSIX = ("sys/", "unistd.h", "fcntl.h", "signal.h", "spawn.h", "poll.h", "errno.h", "wait.h", "dirent.h")
 # Top-level public headers that belong to the common library (the rest are named after theirs).
-COMMON_HEADERS = {"error", "progress", "similarity", "threads", "stopwatch", "options", "version", "temp_files"}
+COMMON_HEADERS = {"error", "progress", "similarity", "threads", "stopwatch", "options", "version", "temp_files", "peak_memory"}
 
 
 def read(path):

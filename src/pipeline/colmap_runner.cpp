@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include <sstream>
 
 #include "metricsfm/error.hpp"
+#include "metricsfm/peak_memory.hpp"
 
 extern char** environ;
 
@@ -145,9 +147,11 @@ int RunProcess(const std::vector<std::string>& argv, const fs::path& log,
   ::close(fds[0]);
 
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  struct rusage usage {};
+  while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
     if (g_interrupted && !killed) { ::kill(-pid, SIGINT); killed = true; }
   }
+  NoteChildPeakKb(usage.ru_maxrss);  // the stage's peak memory counts the programs it ran
   if (g_interrupted) {
     if (log_out) log_out << "# interrupted by the user\n";
     throw Error(ErrorKind::kInterrupted, "interrupted: " + argv[0] + " stopped");

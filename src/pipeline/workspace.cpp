@@ -7,6 +7,7 @@
 #include "metricsfm/error.hpp"
 #include "metricsfm/internal/json.hpp"
 #include "metricsfm/io/atomic_file.hpp"
+#include "metricsfm/peak_memory.hpp"
 #include "metricsfm/pipeline/artifacts.hpp"
 
 namespace fs = std::filesystem;
@@ -96,6 +97,9 @@ void Workspace::RecordStage(const std::string& stage, const std::vector<std::pai
   ordered_json j = ReadReport(report());
   ordered_json s = ordered_json::object();
   for (const auto& [k, v] : figures) s[k] = v;
+  // The window began when the previous stage was recorded (or the program started).
+  s["peak_memory_mb"] = PeakMemoryMb();
+  ResetPeakMemory();
   j["stages"][stage] = s;
   if (!options.empty()) j["options"][stage] = OptionsJson(options);
   j["stage_warnings"][stage] = warnings;
@@ -106,6 +110,7 @@ void Workspace::RecordStage(const std::string& stage, const std::vector<std::pai
 void Workspace::RecordResumed(const std::string& stage) {
   ordered_json j = ReadReport(report());
   j["stages"][stage]["resumed"] = 1;
+  ResetPeakMemory();  // a resumed stage's window is not the next stage's
   if (!j.contains("warnings")) RebuildWarnings(j);
   json_util::WriteJsonFile(report(), j, 2);
 }

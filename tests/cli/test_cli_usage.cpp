@@ -169,6 +169,7 @@ TEST(CliUsage, MeshTheDemoRoom) {
   EXPECT_LT(stage["far_vertex_fraction"].get<double>(), 0.03) << stage.dump();
   EXPECT_EQ(ReadPly(ws / "metric" / "mesh.ply").size(), static_cast<std::size_t>(stage["vertices"].get<double>()));
   EXPECT_FALSE(fs::exists(ws / "metric" / "mesh_samples.tmp.ply")) << "the thinned samples are a temporary";
+  EXPECT_GT(stage["peak_memory_mb"].get<double>(), 50) << "the mesher's own peak counts: " << stage.dump();
   const auto again = RunCli({"mesh", "--workspace", ws.string()});
   ASSERT_EQ(again.rc, 0) << again.out;
   EXPECT_NE(again.out.find("(resumed)"), std::string::npos) << again.out;

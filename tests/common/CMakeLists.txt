@@ -1,1 +1,1 @@
-metricsfm_add_test(test_common SOURCES test_progress.cpp)
+metricsfm_add_test(test_common SOURCES test_progress.cpp test_peak_memory.cpp DEPS metricsfm_common)
