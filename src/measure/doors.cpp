@@ -7,14 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <optional>
 #include <utility>
+
+#include "measure_internal.hpp"
 
 namespace metricsfm::measure_internal {
 namespace {
 
-constexpr double kZ95 = 1.959964;
 constexpr double kColumn = 0.05;  // m along the wall: the width's resolution
 constexpr double kRow = 0.20;     // m of height per cell: enough points per cell on a sparse wall
 constexpr double kBand0 = 0.15;   // the door's evidence is read from here (above skirting clutter) ...
@@ -34,12 +34,6 @@ struct WallGrid {
   std::vector<double> medians;
   Cell at(int c, int r) const { return cells[static_cast<std::size_t>(r * cols + c)]; }
 };
-
-double Quantile(std::vector<double> v, double q) {
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 std::vector<WallPoint> PointsNear(const RoomInputs& in, const WallMeasure& w) {
   const Eigen::Vector2d u(-w.normal.y(), w.normal.x());
@@ -121,12 +115,6 @@ std::vector<Column> ClassifyColumns(const WallGrid& g, const MeasureOptions& o) 
     else if (p > f) out[static_cast<std::size_t>(c)] = Column::kPlane;
   }
   return out;
-}
-
-std::string Format(const char* fmt, double a, double b = 0) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, fmt, a, b);
-  return buf;
 }
 
 // Height: the top of the points off the plane over the run, measured where the wall's plane was

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "doors.hpp"
+#include "measure_internal.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/geometry/plane_analysis.hpp"
 #include "metricsfm/measure.hpp"
@@ -18,7 +19,10 @@
 namespace metricsfm {
 namespace {
 
-constexpr double kZ95 = 1.959964;
+using measure_internal::Format;
+using measure_internal::kZ95;
+using measure_internal::Quantile;
+
 constexpr double kPi = 3.14159265358979323846;
 
 struct WallFit {
@@ -27,13 +31,6 @@ struct WallFit {
   double rms = 0, t_lo = 0, t_hi = 0, weight = 0;
 };
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
 // The kStray-th smallest (or largest) value: the extreme of a cloud's points but for a few strays.
 constexpr std::size_t kStray = 20;
 double Extreme(std::vector<double> v, bool largest) {
@@ -41,12 +38,6 @@ double Extreme(std::vector<double> v, bool largest) {
   const auto nth = largest ? v.end() - 1 - static_cast<std::ptrdiff_t>(k) : v.begin() + static_cast<std::ptrdiff_t>(k);
   std::nth_element(v.begin(), nth, v.end());
   return *nth;
-}
-
-std::string Format(const char* fmt, double a, double b = 0, double c = 0) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, fmt, a, b, c);
-  return buf;
 }
 
 std::optional<WallFit> FitWall(const std::vector<Eigen::Vector3d>& pts, int id, const MeasureOptions& o) {

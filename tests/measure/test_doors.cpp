@@ -6,9 +6,11 @@
 #include <cmath>
 #include <random>
 
+#include "expect_covers.hpp"
 #include "metricsfm/measure.hpp"
 
 using namespace metricsfm;
+using metricsfm::test::ExpectCovers;
 
 namespace {
 
@@ -63,13 +65,6 @@ RoomInputs Room(const std::vector<Patch>& patches, double seen_top = 2.6) {
 
 std::vector<DoorMeasure> Doors(const std::vector<Patch>& patches, double seen_top = 2.6) {
   return MeasureRoom(Room(patches, seen_top)).doors;
-}
-
-void ExpectCovers(const Measurement& m, double truth, double tol) {
-  ASSERT_TRUE(m.known()) << m.basis;
-  EXPECT_NEAR(m.value, truth, tol) << m.basis;
-  EXPECT_LE(m.lo95, truth) << m.basis;
-  EXPECT_GE(m.hi95, truth) << m.basis;
 }
 
 }  // namespace

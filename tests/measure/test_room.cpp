@@ -6,9 +6,11 @@
 #include <random>
 
 #include "metricsfm/error.hpp"
+#include "expect_covers.hpp"
 #include "metricsfm/measure.hpp"
 
 using namespace metricsfm;
+using metricsfm::test::ExpectCovers;
 
 namespace {
 
@@ -62,13 +64,6 @@ RoomBuilder BoxRoom(double w, double l, double h, double yaw, const std::vector<
   b.Horizontal(b.AddSegment(SegmentClass::kHorizontal), 2.0, 3.0, 2.0, 2.8, 0.74);    // a table top
   b.in.scale_rel_sigma = 0.02;
   return b;
-}
-
-void ExpectCovers(const Measurement& m, double truth, double tol) {
-  ASSERT_TRUE(m.known()) << m.basis;
-  EXPECT_NEAR(m.value, truth, tol) << m.basis;
-  EXPECT_LE(m.lo95, truth) << m.basis;
-  EXPECT_GE(m.hi95, truth) << m.basis;
 }
 
 }  // namespace

@@ -15,11 +15,20 @@ std::string Chromium() {
   return "";
 }
 
+namespace {
+
+// Headless Chromium with its own profile in `work`, killed after `seconds`; the page's URL and
+// what to do with it follow.
+std::string ChromiumCommand(const fs::path& work, int seconds) {
+  return "timeout " + std::to_string(seconds) + " " + Chromium() +
+         " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run --user-data-dir=" +
+         (work / "chromium-profile").string() + " --window-size=1000,1600 ";
+}
+
+}  // namespace
+
 bool RenderInChromium(const fs::path& page, const fs::path& png, std::string& dom) {
-  const std::string chrome = Chromium();
-  const fs::path profile = png.parent_path() / "chromium-profile";
-  const std::string common = "timeout 90 " + chrome + " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run " +
-                             "--user-data-dir=" + profile.string() + " --window-size=1000,1600 ";
+  const std::string common = ChromiumCommand(png.parent_path(), 90);
   const fs::path dom_file = png.parent_path() / (png.stem().string() + ".dom.html");
   const std::string url = "file://" + fs::absolute(page).string();
   if (std::system((common + "--screenshot=" + png.string() + " '" + url + "' >/dev/null 2>&1").c_str()) != 0) return false;
@@ -35,9 +44,8 @@ std::string ProbeInChromium(const fs::path& page, const std::string& script, con
     std::ofstream f(probe_page, std::ios::binary);
     f << ReadFileToString(page) << "\n<script>\n" << script << "\n</script>\n";
   }
-  const std::string command = "timeout 120 " + Chromium() + " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run " +
-                              "--user-data-dir=" + (work / "chromium-profile").string() + " --window-size=1000,1600 --dump-dom 'file://" +
-                              fs::absolute(probe_page).string() + "' > " + dom_file.string() + " 2>/dev/null";
+  const std::string command = ChromiumCommand(work, 120) + "--dump-dom 'file://" + fs::absolute(probe_page).string() + "' > " +
+                              dom_file.string() + " 2>/dev/null";
   if (std::system(command.c_str()) != 0) return "";
   const std::string dom = ReadFileToString(dom_file);
   const std::string open = "<pre id=\"probe\">";
