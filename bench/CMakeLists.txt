@@ -28,6 +28,11 @@ if(TARGET metricsfm_test_support)
   add_executable(bench_scale_synth bench_scale_synth.cpp)
   target_compile_options(bench_scale_synth PRIVATE ${METRICSFM_WARNINGS})
   target_link_libraries(bench_scale_synth PRIVATE metricsfm_refine metricsfm_synth metricsfm_test_support)
+
+  # The scale corpus: every room kind, scan and scan + cameras, against the oracle (bench/scale_corpus.sh).
+  add_executable(bench_scale_corpus bench_scale_corpus.cpp)
+  target_compile_options(bench_scale_corpus PRIVATE ${METRICSFM_WARNINGS})
+  target_link_libraries(bench_scale_corpus PRIVATE metricsfm_refine metricsfm_synth metricsfm_test_support)
 endif()
 
 # The CLI fuzzer (bench/fuzz.sh cli): random argument vectors through the real parser.

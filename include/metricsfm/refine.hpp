@@ -78,7 +78,7 @@ struct MetricOptions {
 };
 
 struct MetricResult {
-  std::string status;                          // "ok"
+  std::string status;                          // "ok" or "ambiguous" (ScaleEstimate::status)
   ScaleEstimate estimate;
   RefineResult refinement;
   Similarity input_to_aligned;                 // the alignment (rotation, floor to z = 0)

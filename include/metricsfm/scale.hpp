@@ -37,6 +37,11 @@ struct FurniturePrior {
   double min_length = 0, min_width = 0;  // smallest plausible surface (metres), 0 = any
   double max_length = 0, max_width = 0;  // largest plausible surface (metres), 0 = any
   double weight = 1;                // relative mixture weight
+  // Heavy tail: real pieces stray from any standard (a low desk, a high stool), so each class is
+  // a core Gaussian plus a share `tail_weight` of one `tail_sd_factor` times wider: a piece far
+  // from its class's mean weakens a reading instead of overturning it. 0 = a plain Gaussian.
+  double tail_weight = 0;
+  double tail_sd_factor = 3;
   bool enabled = true;              // used by the estimator
   std::string source;
 };
@@ -73,8 +78,16 @@ struct ScaleContext {
 
 struct ScaleOptions {
   double class_correlation = 0.3;   // correlation of heights of one class within a room (0..1)
-  double min_mode_posterior = 0.6;  // refuse when the best mode holds less posterior than this
+  double min_mode_posterior = 0.6;  // refuse when the best mode holds less posterior than this ...
+  bool accept_best = false;         // ... unless set: the best reading, with status "ambiguous"
   int min_assigned = 2;             // refuse when fewer segments fit a furniture class
+  // A reading whose fitting classes' mean heights span less than this ratio is one kind of
+  // height (seats only, tops only): nothing checks its class but the room, so its sigma is at
+  // least the class's own relative spread, and it carries a warning.
+  double min_height_ratio = 1.15;
+  // Refuse (or, with accept_best, call "ambiguous") a reading whose relative sigma exceeds this:
+  // a 95 % interval wider than +/- 9.8 % is no measurement.
+  double max_rel_sigma = 0.05;
   double min_weight_points = 60;    // a segment with fewer points counts partially
   std::size_t min_points = 12;      // segments with fewer points are ignored
   bool require_floor = true;        // refuse when the alignment found no floor, unless ...
@@ -107,6 +120,9 @@ struct ScaleMode {
 };
 
 struct ScaleEstimate {
+  // "ok", or "ambiguous": the best of several readings, kept because ScaleOptions::accept_best
+  // was set although it holds less than min_mode_posterior (modes[0].posterior says how much).
+  std::string status = "ok";
   double scale = 0;                 // metres per model unit
   double rel_sigma = 0;             // sigma of s / s (= sigma of log s)
   double lo95 = 0, hi95 = 0;        // 95 % interval of s

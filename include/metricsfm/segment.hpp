@@ -53,6 +53,12 @@ struct SegmentOptions {
   // least ceiling_min_area_ratio of the largest horizontal segment's.
   double min_ceiling_height = 0.0;
   double ceiling_min_area_ratio = 0.25;
+  // A ceiling captured sparsely (a scan that saw a fifth of it) is still the ceiling: the highest
+  // horizontal layer above min_ceiling_height holding at least ceiling_min_sparse_area_ratio of the
+  // largest horizontal segment's area with at most ceiling_max_above_share of the cloud above it.
+  // Furniture always has the walls rising above it.
+  double ceiling_min_sparse_area_ratio = 0.02;
+  double ceiling_max_above_share = 0.005;
 
   void Check() const;               // kUsage naming the option
   OptionList ToList() const;        // what changes the output (not threads)

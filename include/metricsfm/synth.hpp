@@ -40,6 +40,8 @@ enum class FurnitureClass {
   kWindowsill,    // sill top
   kClutter,       // books, boxes, laptops on other furniture
   kPicture,       // posters and pictures on the walls (top edge recorded)
+  kLoungeChair,   // low lounge chair seat (35-40 cm: no standard reading)
+  kSideboard,     // low sideboard or TV cabinet top (45-55 cm: no standard)
 };
 const char* FurnitureClassName(FurnitureClass c);
 
@@ -55,11 +57,21 @@ struct FurnitureHeights {
   HeightPrior coffee_table{0.45, 0.02, 0.40, 0.50};
   HeightPrior door{2.03, 0.03, 2.00, 2.10};
   HeightPrior windowsill{0.90, 0.05, 0.80, 1.00};
+  HeightPrior lounge_chair{0.37, 0.015, 0.34, 0.40};
+  HeightPrior sideboard{0.50, 0.025, 0.45, 0.55};
   // Every class at its mean, no spread (tests of everything but the priors).
   void CollapseToMeans();
 };
 
 enum class CapturePath { kWalk, kCollection, kVideo };
+
+// What the room is furnished as. kMixed: a desk or a dining set, then groups by floor area (the
+// default). The others are the kinds a scale corpus needs: kSparse is one desk and one chair,
+// kNonStandard holds only furniture no standard fixes (lounge chairs, low sideboards, coffee
+// tables), which a scale estimator must refuse.
+enum class RoomKind { kMixed, kOffice, kMeeting, kKitchenDiner, kLiving, kBedroom, kSparse, kCluttered, kNonStandard };
+const char* RoomKindName(RoomKind k);        // "mixed", "office", "meeting", "kitchen_diner", ...
+RoomKind ParseRoomKind(const std::string& name);  // kUsage naming --room-kind for an unknown name
 
 struct SynthConfig {
   std::uint64_t seed = 1;
@@ -67,6 +79,7 @@ struct SynthConfig {
   double min_width = 3.0, max_width = 9.0;
   double min_ceiling = 2.4, max_ceiling = 3.5;
   int furniture_groups = 0;  // desk or table sets, sofas, ...; 0 = chosen from the floor area
+  RoomKind room_kind = RoomKind::kMixed;
   bool distractors = true;   // shelves, cabinets, clutter, windowsills
   FurnitureHeights heights;
 

@@ -74,7 +74,7 @@ double UpSignEvidence(const geometry::PlaneAnalysis& a, const std::vector<PlaneI
 
 // Without cameras: the axis of the dominant Manhattan frame that is most likely up. Each large
 // plane's normal is a candidate, scored by the area parallel or perpendicular to it; of the
-// best frame's (up to) three axes, up is the one with the most parallel area per extent of the
+// best frame's (up to) three axes, up is the one with the most (completed) parallel area per extent of the
 // cloud along it (rooms are lower than they are wide, and floor, ceiling and furniture tops
 // add up to more area than a pair of walls), weighted by how lopsided the furniture is along
 // it (furniture stands on the floor; it lines both walls of a pair). `ambiguity` gets the
@@ -117,11 +117,26 @@ Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const geometry
     std::sort(h.begin(), h.end());
     return std::max(1e-30, h[h.size() - 1 - h.size() / 100] - h[h.size() / 100]);
   };
+  // The parallel area as if the box were whole: of its two end faces (floor and ceiling, or a pair
+  // of walls) the larger counts twice, since captures miss one end far more often than both (a
+  // scan sees a fifth of the ceiling, never less than most of the floor); the rest as it is.
+  auto completed_area = [&](const Eigen::Vector3d& u) {
+    std::vector<double> h(a.voxels.size());
+    for (std::size_t i = 0; i < h.size(); ++i) h[i] = u.dot(a.voxels[i].cast<double>());
+    std::sort(h.begin(), h.end());
+    const double lo = h[h.size() / 100], hi = h[h.size() - 1 - h.size() / 100], band = 0.1 * (hi - lo);
+    double low = 0, high = 0, middle = 0;
+    for (const auto& p : planes) {
+      if (std::abs(p.normal.dot(u)) < c) continue;
+      const double z = u.dot(p.centroid);
+      (z < lo + band ? low : z > hi - band ? high : middle) += p.weight;
+    }
+    return 2 * std::max(low, high) + middle;
+  };
   double best_score = -1, second = 0;
   Eigen::Vector3d up = axis0;
   for (const auto& ax : axes) {
-    double par = 0;
-    support(ax, &par);
+    const double par = completed_area(ax);
     const double e = extent(ax);
     const double score = par / (e * e) * (0.25 + std::abs(UpSignEvidence(a, planes, ax)));
     if (score > best_score) {

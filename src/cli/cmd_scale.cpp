@@ -28,9 +28,11 @@ void PrintAlign(const AlignSummary& s, const Workspace& ws) {
 void PrintScale(const ScaleSummary& s, const Workspace& ws) {
   for (const auto& w : s.warnings) std::fprintf(stderr, "metricsfm: warning: scale: %s\n", w.c_str());
   const TransformRecord& t = s.transform;
-  std::printf("scale: %.6g m per model unit, sigma %.2f %%, 95 %% interval [%.6g, %.6g] (%s) -> %s%s\n", t.scale,
-              100.0 * t.scale_sigma / t.scale, t.lo95, t.hi95, t.explanation.c_str(), s.metric_dir.c_str(),
-              s.resumed ? " (resumed)" : "");
+  const std::string ambiguous =
+      t.status == "ambiguous" ? " AMBIGUOUS (posterior " + std::to_string(t.posterior).substr(0, 4) + ")" : "";
+  std::printf("scale: %.6g m per model unit, sigma %.2f %%, 95 %% interval [%.6g, %.6g] (%s)%s -> %s%s\n", t.scale,
+              100.0 * t.scale_sigma / t.scale, t.lo95, t.hi95, t.explanation.c_str(), ambiguous.c_str(),
+              s.metric_dir.c_str(), s.resumed ? " (resumed)" : "");
   std::printf("report: %s\n", ws.report_html().c_str());
 }
 
@@ -95,6 +97,8 @@ void AddScaleFlags(CLI::App* cmd, ScaleCommand& c) {
   AddAlignFlags(cmd, c);
   cmd->add_option("--region", c.region, "Furniture standards region: US, EU, UK, Asia (default: the table's)");
   cmd->add_option("--priors", c.priors, "Furniture priors table (JSON, docs/scale.md) instead of the bundled one");
+  cmd->add_flag("--accept-best", c.scale.metric.scale.accept_best,
+                "When several scales fit about equally, write the best reading anyway, with status \"ambiguous\"");
 }
 
 namespace {

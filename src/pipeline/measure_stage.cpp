@@ -53,7 +53,7 @@ MeasureSummary RunMeasure(const MeasureStageOptions& o, Workspace& ws) {
   if (!fs::is_regular_file(ws.transform()))
     ThrowBadInput(ws.transform().string(), "", "missing: run 'metricsfm scale' first");
   const TransformRecord t = ReadTransformJson(ws.transform());
-  if (t.status != "ok" || !(t.scale > 0))
+  if (!t.metric() || !(t.scale > 0))
     throw Error(ErrorKind::kScaleUndetermined, "no metric model to measure: the scale is undetermined (" + t.reason + ")");
   const OptionList options = o.measure.ToList();
   const std::string fp = Fingerprint(FileFingerprint(ws.metric() / "segments.ply") + "|" + FileFingerprint(ws.transform()) +

@@ -108,7 +108,7 @@ MeshSummary RunMesh(const MeshOptions& o, Workspace& ws) {
   o.Check();
   const Stopwatch clock;
   const fs::path cloud_file = ws.metric() / "fused.ply";
-  if (fs::is_regular_file(ws.transform()) && ReadTransformJson(ws.transform()).status != "ok")
+  if (fs::is_regular_file(ws.transform()) && !ReadTransformJson(ws.transform()).metric())
     throw Error(ErrorKind::kScaleUndetermined, "no metric model to mesh: the scale is undetermined");
   if (!fs::is_regular_file(cloud_file)) ThrowBadInput(cloud_file.string(), "", "missing: run 'metricsfm scale' first");
   const std::string fp = Fingerprint(FileFingerprint(cloud_file) + "|" + o.ToList().Text());

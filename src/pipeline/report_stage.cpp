@@ -43,7 +43,7 @@ ViewCloud LoadViewCloud(const Workspace& ws, const ReportOptions& o, std::string
   }
   try {
     const TransformRecord t = ReadTransformJson(ws.transform());
-    if (t.status != "ok" || !(t.scale > 0)) {
+    if (!t.metric() || !(t.scale > 0)) {
       reason = "the scale is undetermined, so there is no metric cloud to measure in";
       return {};
     }

@@ -34,7 +34,7 @@ void RemoveMetricFiles(const fs::path& dir) {
 ScaleSummary Resumed(Workspace& ws, const Stopwatch& clock) {
   ScaleSummary summary;
   summary.transform = ReadTransformJson(ws.transform());
-  if (summary.transform.status != "ok") {
+  if (!summary.transform.metric()) {
     ws.RecordResumed("scale");
     Refuse(summary.transform.reason);
   }

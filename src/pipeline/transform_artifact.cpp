@@ -47,7 +47,7 @@ void WriteTransformJson(const fs::path& file, const MetricResult& r, const Align
     alternatives.push_back({{"scale", est.modes[i].scale}, {"posterior", est.modes[i].posterior},
                             {"explanation", est.modes[i].explanation}});
   const Similarity& T = r.input_to_metric;
-  const json j = {{"status", "ok"},
+  const json j = {{"status", r.status},
                   {"scale", T.scale},
                   {"scale_sigma", r.scale_sigma},
                   {"scale_interval95", json::array({r.lo95, r.hi95})},
@@ -91,7 +91,7 @@ TransformRecord ReadTransformJson(const fs::path& file) {
     if (j.contains("aligned_matrix")) t.matrix = json_util::MatrixFromJson(j["aligned_matrix"], 4, 4, name, "aligned_matrix");
     return t;
   }
-  if (t.status != "ok") ThrowBadInput(name, "", "unknown status \"" + t.status + "\"");
+  if (!t.metric()) ThrowBadInput(name, "", "unknown status \"" + t.status + "\"");
   auto number = [&](const char* key) {
     if (!j.contains(key) || !j[key].is_number()) ThrowBadInput(name, "", std::string("missing number \"") + key + "\"");
     return j[key].get<double>();

@@ -100,7 +100,7 @@ MetricResult ComputeMetric(const ScaleInputs& in, const MetricOptions& opt) {
     aligned_to_metric = result.refinement.transform;
     if (result.refinement.rel_sigma > 0) rel_sigma = result.refinement.rel_sigma;
   }
-  result.status = "ok";
+  result.status = est.status;
   result.aligned_to_metric = aligned_to_metric;
   result.input_to_metric = aligned_to_metric.After(result.input_to_aligned);
   const double s = result.input_to_metric.scale;
@@ -127,7 +127,8 @@ OptionList MetricOptions::ToList() const {
   l.Add("priors.region", priors.region).Add("priors.background_weight", priors.background_weight);
   for (const auto& c : priors.classes) {
     std::vector<double> v = {c.mean, c.sd, c.lo, c.hi, c.mark_sd, c.min_length, c.min_width, c.max_length,
-                             c.max_width, c.weight, c.enabled ? 1.0 : 0.0, static_cast<double>(c.surface)};
+                             c.max_width, c.weight, c.enabled ? 1.0 : 0.0, static_cast<double>(c.surface),
+                             c.tail_weight, c.tail_sd_factor};
     v.insert(v.end(), c.marks.begin(), c.marks.end());
     l.Add("priors." + c.name, v);
   }

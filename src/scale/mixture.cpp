@@ -28,7 +28,7 @@ const double kLogSmall = std::log(0.02);
 // log of the size factor of observation o for component c at scale exp(u).
 double SizeTerm(const Observation& o, const Component& c, double s) {
   if (o.length <= 0) return 0;
-  if (o.length * s < kSizeSlack * c.min_length || o.width * s < kSizeSlack * c.min_width) return kLogSmall;
+  if (o.run_length * s < kSizeSlack * c.min_length || o.run_width * s < kSizeSlack * c.min_width) return kLogSmall;
   if (c.max_length > 0 && (o.length * s > c.max_length / kMaxSizeSlack || o.width * s > c.max_width / kMaxSizeSlack))
     return kLogSmall;
   return 0;
@@ -62,6 +62,45 @@ std::vector<bool> FindUndersides(const std::vector<PlaneSegment>& segments) {
 }
 
 
+// Horizontal fragments at one height (within 1.2 % and twice their spread) whose footprints come
+// within half their height of each other (45 cm at a worktop: a sink or a hob) form one run;
+// each member's run extent is the run's: along the line of the members' centres, from the
+// first footprint's far edge to the last's, and across, the widest member.
+void FindRuns(std::vector<Observation>& obs, const std::vector<const PlaneSegment*>& segs) {
+  const std::size_t n = obs.size();
+  std::vector<std::size_t> root(n);
+  for (std::size_t i = 0; i < n; ++i) root[i] = i;
+  auto find = [&](std::size_t i) {
+    while (root[i] != i) i = root[i] = root[root[i]];
+    return i;
+  };
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const PlaneSegment& A = *segs[a];
+      const PlaneSegment& B = *segs[b];
+      if (A.extent[0] <= 0 || B.extent[0] <= 0) continue;
+      const double h = 0.5 * (A.height + B.height);
+      if (std::abs(A.height - B.height) > 0.012 * h + 2 * std::max(A.height_spread, B.height_spread)) continue;
+      const double gap = (A.centroid - B.centroid).head<2>().norm() - 0.5 * (A.extent[0] + B.extent[0]);
+      if (gap <= 0.5 * h) root[find(a)] = find(b);
+    }
+  std::map<std::size_t, std::vector<std::size_t>> runs;
+  for (std::size_t i = 0; i < n; ++i) runs[find(i)].push_back(i);
+  for (const auto& [r, members] : runs) {
+    double length = 0, width = 0;
+    for (std::size_t i : members) {
+      width = std::max(width, segs[i]->extent[1]);
+      for (std::size_t j : members)
+        length = std::max(length, (segs[i]->centroid - segs[j]->centroid).head<2>().norm() +
+                                      0.5 * (segs[i]->extent[0] + segs[j]->extent[0]));
+    }
+    for (std::size_t i : members) {
+      obs[i].run_length = std::max(obs[i].length, length);
+      obs[i].run_width = std::max(obs[i].width, std::min(width, obs[i].run_length));
+    }
+  }
+}
+
 }  // namespace
 
 // The enabled classes and their mixture components: one per class, or one per mark.
@@ -78,8 +117,15 @@ ClassComponents EnabledComponents(const PriorTable& priors) {
     const double pi = (1 - priors.background_weight) * c.weight / total_w;
     auto& comps = c.surface == PriorSurface::kVerticalTop ? out.doors : out.horizontal;
     if (c.marks.empty()) {
-      comps.push_back({static_cast<int>(k), c.mean, c.sd, std::log(c.mean), c.sd / c.mean, pi, c.min_length, c.min_width,
-                       c.max_length, c.max_width});
+      // Discrete marks are exact sizes by design; a class of one Gaussian gets its heavy tail.
+      const double tw = c.tail_weight;
+      comps.push_back({static_cast<int>(k), c.mean, c.sd, std::log(c.mean), c.sd / c.mean, pi * (1 - tw), c.min_length,
+                       c.min_width, c.max_length, c.max_width});
+      if (tw > 0) {
+        const double sd = c.sd * c.tail_sd_factor;
+        comps.push_back({static_cast<int>(k), c.mean, sd, std::log(c.mean), sd / c.mean, pi * tw, c.min_length,
+                         c.min_width, c.max_length, c.max_width, true});
+      }
     } else {
       for (double m : c.marks)
         comps.push_back({static_cast<int>(k), m, c.mark_sd, std::log(m), c.mark_sd / m, pi / c.marks.size(), c.min_length,
@@ -94,6 +140,8 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
                           bool want_doors) {
   const std::vector<bool> underside = FindUndersides(segments);
   Candidates out;
+  std::vector<Observation> flat;
+  std::vector<const PlaneSegment*> flat_segments;
   std::size_t horizontal = 0;
   for (std::size_t si = 0; si < segments.size(); ++si) {
     const PlaneSegment& s = segments[si];
@@ -108,8 +156,8 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
       o.length = s.extent[0];
       o.width = s.extent[1];
       o.meas = std::min(0.05, 0.5 * s.height_spread / s.height) + 0.002;
-      out.obs.push_back(o);
-      out.is_door.push_back(false);
+      flat.push_back(o);
+      flat_segments.push_back(&s);
       ++horizontal;
     } else if (want_doors && s.kind == SegmentClass::kVertical && s.extent[1] > 0) {
       // Door leaf: taller than wide (2-3.5 x), standing on the floor, below the ceiling.
@@ -126,6 +174,9 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
   if (horizontal == 0)
     throw Error(ErrorKind::kScaleUndetermined,
                 "scale undetermined: no horizontal surfaces above the floor (seats, table tops, counters) were found");
+  FindRuns(flat, flat_segments);
+  out.obs.insert(out.obs.begin(), flat.begin(), flat.end());
+  out.is_door.insert(out.is_door.begin(), flat.size(), false);
   for (auto& o : out.obs) o.log_h = std::log(o.height);
   return out;
 }
@@ -246,7 +297,9 @@ Refined RefineMode(const Mixture& mix, double u0, double rho) {
     const bool settled = assign == r.assignment && std::abs(u_new - r.u) < 1e-9;
     r.assignment = assign;
     r.u = u_new;
-    r.assigned = static_cast<int>(std::count_if(assign.begin(), assign.end(), [](int a) { return a >= 0; }));
+    // A segment fits a class when its core explains it; one only in a class's tail does not count.
+    r.assigned = static_cast<int>(
+        std::count_if(assign.begin(), assign.end(), [&](int a) { return a >= 0 && !mix.comps()[a].tail; }));
     if (settled) break;
   }
   return r;

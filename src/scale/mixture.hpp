@@ -18,6 +18,9 @@ struct Observation {
   double weight = 1;
   double meas = 0;        // relative measurement sd
   double length = 0, width = 0;  // extent of the surface (model units), 0 = unknown
+  // Extent of the co-planar run it belongs to (fragments of one worktop broken by a sink and a
+  // hob): what the smallest-size gate reads, so that no fragment is too small to be its surface.
+  double run_length = 0, run_width = 0;
   double points = 1;             // number of points
 };
 
@@ -28,6 +31,7 @@ struct Component {          // one Gaussian in log height: a class, or one mark 
   double pi = 0;            // mixture weight
   double min_length = 0, min_width = 0;  // metres
   double max_length = 0, max_width = 0;  // metres, 0 = any
+  bool tail = false;        // the wide part of a heavy-tailed class
 };
 
 // Doors are matched only against door priors: their log heights and the door components
@@ -44,7 +48,7 @@ struct ClassComponents {
 ClassComponents EnabledComponents(const PriorTable& priors);
 
 struct Candidates {
-  std::vector<Observation> obs;  // in segment order
+  std::vector<Observation> obs;  // horizontal ones in segment order, then doors
   std::vector<bool> is_door;
 };
 

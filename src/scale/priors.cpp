@@ -137,8 +137,26 @@ void ApplyRegion(const json& c, FurniturePrior& p, const std::set<std::string>& 
 }
 
 // classes[i]; `names` collects the names seen so far (a class listed twice is refused).
+struct Tail {
+  double weight = 0, sd_factor = 3;
+};
+
+// "tail_weight" in [0, 0.5) and "tail_sd_factor" in (1, 10], at the table's top level (the default
+// of every class) or on one class.
+Tail ParseTail(const json& j, Tail tail, const std::string& source, const std::string& where) {
+  if (j.contains("tail_weight")) {
+    tail.weight = Number(j, "tail_weight", source, where);
+    if (!(tail.weight >= 0 && tail.weight < 0.5)) Bad(source, where, "\"tail_weight\" must lie in 0-0.5");
+  }
+  if (j.contains("tail_sd_factor")) {
+    tail.sd_factor = Number(j, "tail_sd_factor", source, where);
+    if (!(tail.sd_factor > 1 && tail.sd_factor <= 10)) Bad(source, where, "\"tail_sd_factor\" must lie in 1-10");
+  }
+  return tail;
+}
+
 FurniturePrior ParseClass(const json& c, std::size_t i, const std::set<std::string>& regions, const std::string& region,
-                          std::set<std::string>& names, const std::string& source) {
+                          std::set<std::string>& names, const std::string& source, const Tail& table_tail) {
   std::string where = "classes[" + std::to_string(i) + "]";
   if (!c.is_object()) Bad(source, where, "not an object");
   FurniturePrior p;
@@ -157,6 +175,9 @@ FurniturePrior ParseClass(const json& c, std::size_t i, const std::set<std::stri
   if (!(p.weight > 0)) Bad(source, where, "\"weight\" must be positive");
   if (c.contains("default") && !c["default"].is_boolean()) Bad(source, where, "\"default\" is not true/false");
   p.enabled = c.value("default", true);
+  const Tail tail = ParseTail(c, table_tail, source, where);
+  p.tail_weight = tail.weight;
+  p.tail_sd_factor = tail.sd_factor;
   p.source = Text(c, "source", source, where, false);
   ApplyRegion(c, p, regions, region, source, where);
   CheckHeight(p.mean, p.sd, source, where);
@@ -211,8 +232,9 @@ PriorTable ParsePriors(const std::string& json_text, const std::string& source, 
   if (!root.contains("classes") || !root["classes"].is_array() || root["classes"].empty())
     Bad(source, "", "\"classes\" must be a non-empty list");
   std::set<std::string> names;
+  const Tail table_tail = ParseTail(root, Tail{}, source, "");
   for (std::size_t i = 0; i < root["classes"].size(); ++i)
-    table.classes.push_back(ParseClass(root["classes"][i], i, regions, table.region, names, source));
+    table.classes.push_back(ParseClass(root["classes"][i], i, regions, table.region, names, source, table_tail));
   EnableClasses(table, enable, source);
   return table;
 }

@@ -203,14 +203,50 @@ void MeasureSegments(const PointCloud& aligned, const std::vector<Eigen::Matrix3
   }
 }
 
+// The highest horizontal segment above min_ceiling_height whose layer (the segments level with
+// it) is extensive and has almost nothing of the cloud above it, or -1.
+int SparseCeiling(const PointCloud& aligned, const SegmentOptions& options, double tol_base, double max_area,
+                  double max_extent, const Segmentation& seg) {
+  std::vector<float> z;
+  z.reserve(aligned.size());
+  for (const auto& p : aligned.positions)
+    if (std::isfinite(p.z())) z.push_back(p.z());
+  if (z.empty()) return -1;
+  std::sort(z.begin(), z.end());
+  int best = -1;
+  for (const auto& s : seg.segments) {
+    if (s.kind != SegmentClass::kHorizontal || s.height <= std::max(options.min_ceiling_height, tol_base)) continue;
+    if (best >= 0 && s.height <= seg.segments[static_cast<std::size_t>(best)].height) continue;
+    const double tol = std::max(tol_base, 2.0 * s.height_spread);
+    // The layer spans a good part of the room in plan: a wardrobe top or a cabinet run does not.
+    double layer_area = 0;
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
+    for (const auto& t : seg.segments)
+      if (t.kind == SegmentClass::kHorizontal && std::abs(t.height - s.height) <= tol) {
+        layer_area += t.area;
+        const Eigen::Vector2d r = Eigen::Vector2d::Constant(0.5 * t.extent[0]);
+        lo = lo.cwiseMin(t.centroid.head<2>() - r);
+        hi = hi.cwiseMax(t.centroid.head<2>() + r);
+      }
+    if ((hi - lo).maxCoeff() < 0.3 * max_extent) continue;
+    const double above = static_cast<double>(z.end() - std::upper_bound(z.begin(), z.end(), s.height + tol));
+    if (layer_area >= options.ceiling_min_sparse_area_ratio * max_area &&
+        above <= options.ceiling_max_above_share * static_cast<double>(z.size()))
+      best = s.id;
+  }
+  return best;
+}
+
 // Floor: horizontal segments at height ~0. Ceiling: the highest large horizontal segment above
-// min_ceiling_height, and those level with it; seg.ceiling_height their point-weighted height.
-void FlagFloorAndCeiling(const SegmentOptions& options, double tol_base, Segmentation& seg) {
-  double max_area = 0, max_points = 0;
+// min_ceiling_height, or a higher sparse layer with nothing above it (SparseCeiling), and those
+// level with it; seg.ceiling_height their point-weighted height.
+void FlagFloorAndCeiling(const PointCloud& aligned, const SegmentOptions& options, double tol_base, Segmentation& seg) {
+  double max_area = 0, max_points = 0, max_extent = 0;
   for (const auto& s : seg.segments)
     if (s.kind == SegmentClass::kHorizontal) {
       max_area = std::max(max_area, s.area);
       max_points = std::max(max_points, static_cast<double>(s.num_points));
+      max_extent = std::max(max_extent, s.extent[0]);
     }
   int top = -1;
   for (const auto& s : seg.segments) {
@@ -221,12 +257,20 @@ void FlagFloorAndCeiling(const SegmentOptions& options, double tol_base, Segment
     if (s.height <= std::max(options.min_ceiling_height, tol_base)) continue;
     if (top < 0 || s.height > seg.segments[static_cast<std::size_t>(top)].height) top = s.id;
   }
+  const int sparse = SparseCeiling(aligned, options, tol_base, max_area, max_extent, seg);
+  if (sparse >= 0 && (top < 0 || seg.segments[static_cast<std::size_t>(sparse)].height >
+                                     seg.segments[static_cast<std::size_t>(top)].height))
+    top = sparse;
   double ceil_w = 0, ceil_h = 0;
   for (auto& s : seg.segments) {
     if (s.kind != SegmentClass::kHorizontal) continue;
     const double tol = std::max(tol_base, 2.0 * s.height_spread);
     s.is_floor = std::abs(s.height) <= tol;
-    if (top >= 0 && std::abs(s.height - seg.segments[static_cast<std::size_t>(top)].height) <= tol && !s.is_floor) {
+    // Level with the ceiling: within the two segments' own spreads, at least a voxel (a third of
+    // the floor's tolerance: an upper cabinet's top 15 cm below a sparse ceiling is not part of it).
+    const PlaneSegment& t = seg.segments[static_cast<std::size_t>(top >= 0 ? top : 0)];
+    const double ceil_tol = std::max(tol_base / 3, 2.0 * std::max(s.height_spread, t.height_spread));
+    if (top >= 0 && std::abs(s.height - t.height) <= ceil_tol && !s.is_floor) {
       s.is_ceiling = true;
       ceil_w += static_cast<double>(s.num_points);
       ceil_h += static_cast<double>(s.num_points) * s.height;
@@ -292,7 +336,7 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
   const std::vector<Eigen::Matrix3d> axes = DescribeSegments(mom, interior, cos_h, sin_v, seg);
   MeasureSegments(aligned, axes, mom, seg);
   const double tol_base = 3.0 * a.voxel;
-  FlagFloorAndCeiling(options, tol_base, seg);
+  FlagFloorAndCeiling(aligned, options, tol_base, seg);
   OrientPointNormals(aligned, a, interior, cos_h, tol_base, seg);
   return seg;
 }

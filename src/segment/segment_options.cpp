@@ -12,6 +12,8 @@ void SegmentOptions::Check() const {
   CheckRange("SegmentOptions.horizontal_deg", horizontal_deg, 0.0, 45.0);
   CheckNonNegative("SegmentOptions.min_ceiling_height", min_ceiling_height);
   CheckRange("SegmentOptions.ceiling_min_area_ratio", ceiling_min_area_ratio, 0.0, 1.0);
+  CheckRange("SegmentOptions.ceiling_min_sparse_area_ratio", ceiling_min_sparse_area_ratio, 0.0, 1.0);
+  CheckRange("SegmentOptions.ceiling_max_above_share", ceiling_max_above_share, 0.0, 1.0);
 }
 
 OptionList SegmentOptions::ToList() const {
@@ -20,6 +22,7 @@ OptionList SegmentOptions::ToList() const {
   l.Add("voxel_factor", voxel_factor).Add("min_segment_voxels", min_segment_voxels);
   l.Add("horizontal_deg", horizontal_deg).Add("min_ceiling_height", min_ceiling_height);
   l.Add("ceiling_min_area_ratio", ceiling_min_area_ratio);
+  l.Add("ceiling_min_sparse_area_ratio", ceiling_min_sparse_area_ratio).Add("ceiling_max_above_share", ceiling_max_above_share);
   return l;
 }
 

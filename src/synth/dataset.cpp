@@ -33,12 +33,45 @@ const char* FurnitureClassName(FurnitureClass c) {
     case FurnitureClass::kWindowsill: return "windowsill";
     case FurnitureClass::kClutter: return "clutter";
     case FurnitureClass::kPicture: return "picture";
+    case FurnitureClass::kLoungeChair: return "lounge_chair";
+    case FurnitureClass::kSideboard: return "sideboard";
   }
   return "?";
 }
 
+namespace {
+constexpr RoomKind kRoomKinds[] = {RoomKind::kMixed, RoomKind::kOffice, RoomKind::kMeeting, RoomKind::kKitchenDiner,
+                                   RoomKind::kLiving, RoomKind::kBedroom, RoomKind::kSparse, RoomKind::kCluttered,
+                                   RoomKind::kNonStandard};
+}  // namespace
+
+const char* RoomKindName(RoomKind k) {
+  switch (k) {
+    case RoomKind::kMixed: return "mixed";
+    case RoomKind::kOffice: return "office";
+    case RoomKind::kMeeting: return "meeting";
+    case RoomKind::kKitchenDiner: return "kitchen_diner";
+    case RoomKind::kLiving: return "living";
+    case RoomKind::kBedroom: return "bedroom";
+    case RoomKind::kSparse: return "sparse";
+    case RoomKind::kCluttered: return "cluttered";
+    case RoomKind::kNonStandard: return "nonstandard";
+  }
+  return "?";
+}
+
+RoomKind ParseRoomKind(const std::string& name) {
+  std::string all;
+  for (RoomKind k : kRoomKinds) {
+    if (name == RoomKindName(k)) return k;
+    all += (all.empty() ? "" : ", ") + std::string(RoomKindName(k));
+  }
+  throw Error(ErrorKind::kUsage, "--room-kind: unknown kind \"" + name + "\" (one of " + all + ")");
+}
+
 void FurnitureHeights::CollapseToMeans() {
-  for (HeightPrior* p : {&desk, &table, &chair, &office_chair, &stool, &sofa, &bed, &counter, &coffee_table, &door, &windowsill})
+  for (HeightPrior* p : {&desk, &table, &chair, &office_chair, &stool, &sofa, &bed, &counter, &coffee_table, &door,
+                         &windowsill, &lounge_chair, &sideboard})
     p->sd = 0;
 }
 
@@ -119,7 +152,7 @@ ordered_json TruthJson(const SynthConfig& cfg, const SynthScene& s, const std::s
   j["units"] = "metres";
   j["frame"] = "right-handed, z up, floor at z = 0; cameras x right, y down, z forward (COLMAP)";
   j["path"] = cfg.path == CapturePath::kWalk ? "walk" : cfg.path == CapturePath::kVideo ? "video" : "collection";
-  j["room"] = {{"width", s.width}, {"depth", s.depth}, {"ceiling", s.ceiling}};
+  j["room"] = {{"width", s.width}, {"depth", s.depth}, {"ceiling", s.ceiling}, {"kind", RoomKindName(cfg.room_kind)}};
   j["camera"] = {{"model", std::string(s.camera.Info().name)},
                  {"width", s.camera.width},
                  {"height", s.camera.height},

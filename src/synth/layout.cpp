@@ -202,8 +202,8 @@ class Builder {
     }
   }
 
-  void Sofa(const Vector2d& p, double yaw, double seat, double w) {
-    Begin(FurnitureClass::kSofa, p, yaw, seat);
+  void Sofa(const Vector2d& p, double yaw, double seat, double w, FurnitureClass cls = FurnitureClass::kSofa) {
+    Begin(cls, p, yaw, seat);
     const int fabric = RandomFabric(), cushions = rng_.Chance(0.5) ? RandomFabric() : fabric;
     Part({-w / 2, -0.42, 0.05}, {w / 2, 0.42, seat - 0.12}, fabric);
     Part({-w / 2 + 0.16, -0.22, seat - 0.12}, {w / 2 - 0.16, 0.42, seat}, cushions);
@@ -264,8 +264,9 @@ class Builder {
     Part({-w / 2, -d / 2, height - 0.02}, {w / 2, d / 2, height}, wood);
   }
 
-  void Cabinet(const Vector2d& p, double yaw, double w, double d, double top) {
-    Begin(FurnitureClass::kCabinet, p, yaw, top);
+  void Cabinet(const Vector2d& p, double yaw, double w, double d, double top,
+               FurnitureClass cls = FurnitureClass::kCabinet) {
+    Begin(cls, p, yaw, top);
     Part({-w / 2, -d / 2, 0}, {w / 2, d / 2, top}, RandomWood());
     if (cfg_.distractors) Clutter(p, yaw, top, w, d);
   }
@@ -411,9 +412,10 @@ class Builder {
     return false;
   }
 
-  bool Lounge() {
-    const double w = rng_.Uniform(1.6, 2.3);
-    const double seat = DrawHeight(cfg_.heights.sofa, rng_);
+  // A sofa (or, `lounge`, a low armchair no standard fixes) with a coffee table in front.
+  bool Lounge(bool lounge = false) {
+    const double w = lounge ? rng_.Uniform(0.8, 1.0) : rng_.Uniform(1.6, 2.3);
+    const double seat = DrawHeight(lounge ? cfg_.heights.lounge_chair : cfg_.heights.sofa, rng_);
     for (int attempt = 0; attempt < 40; ++attempt) {
       const int wi = rng_.UniformInt(0, 3);
       if (WallLength(wi) < w + 0.4) continue;
@@ -423,7 +425,7 @@ class Builder {
       WallPlace(wi, along, 0.86, c, yaw);
       const Vector2d fwd(-std::sin(yaw), std::cos(yaw));
       if (!Reserve({c, {w / 2, 0.43}, yaw})) continue;
-      Sofa(c, yaw, seat, w);
+      Sofa(c, yaw, seat, w, lounge ? FurnitureClass::kLoungeChair : FurnitureClass::kSofa);
       if (rng_.Chance(0.8)) {
         const Vector2d tc = c + fwd * rng_.Uniform(0.9, 1.1);
         if (Reserve({tc, {0.5, 0.28}, yaw})) CoffeeTable(tc, yaw, DrawHeight(cfg_.heights.coffee_table, rng_));
@@ -474,6 +476,24 @@ class Builder {
     return false;
   }
 
+  // A low sideboard or TV cabinet against a wall: a top at no standard height.
+  bool Sideboard() {
+    const double w = rng_.Uniform(1.2, 1.9), d = rng_.Uniform(0.4, 0.5), top = DrawHeight(cfg_.heights.sideboard, rng_);
+    for (int attempt = 0; attempt < 40; ++attempt) {
+      const int wi = rng_.UniformInt(0, 3);
+      if (WallLength(wi) < w + 0.3) continue;
+      const double along = rng_.Uniform(w / 2 + 0.1, WallLength(wi) - w / 2 - 0.1);
+      if (!ReserveWall(wi, along - w / 2, along + w / 2, top)) continue;
+      Vector2d c;
+      double yaw;
+      WallPlace(wi, along, d, c, yaw);
+      if (!Reserve({c, {w / 2, d / 2}, yaw})) { wall_used_.pop_back(); continue; }
+      Cabinet(c, yaw, w, d, top, FurnitureClass::kSideboard);
+      return true;
+    }
+    return false;
+  }
+
   bool ShelfOrCabinet() {
     const bool shelf = rng_.Chance(0.5);
     const double w = rng_.Uniform(0.6, 1.2), d = shelf ? rng_.Uniform(0.28, 0.4) : rng_.Uniform(0.4, 0.55);
@@ -502,6 +522,55 @@ class Builder {
   Rng& rng_;
   SynthScene& s_;
 };
+
+// The furniture groups of `cfg.room_kind`.
+void PlaceGroups(const SynthConfig& cfg, Rng& rng, const SynthScene& s, Builder& b) {
+  const double area = s.width * s.depth;
+  const int groups = cfg.furniture_groups > 0 ? cfg.furniture_groups : std::clamp(static_cast<int>(area / 5.0), 2, 8);
+  auto repeat = [](int n, const auto& place) {
+    for (int i = 0, tries = 0; i < n && tries < 3 * n; ++tries)
+      if (place()) ++i;
+  };
+  switch (cfg.room_kind) {
+    case RoomKind::kOffice: repeat(std::max(2, groups), [&] { return b.DeskSet(); }); return;
+    case RoomKind::kMeeting: repeat(rng.UniformInt(1, 2), [&] { return b.DiningSet(); }); return;
+    case RoomKind::kKitchenDiner:
+      repeat(1, [&] { return b.Kitchen(); });
+      repeat(1, [&] { return b.DiningSet(); });
+      return;
+    case RoomKind::kLiving:
+      repeat(1, [&] { return b.Lounge(); });
+      if (rng.Chance(0.5)) repeat(1, [&] { return b.Lounge(true); });
+      repeat(rng.UniformInt(1, 2), [&] { return b.Sideboard(); });
+      return;
+    case RoomKind::kBedroom:
+      repeat(1, [&] { return b.Bedroom(); });
+      if (rng.Chance(0.6)) repeat(1, [&] { return b.DeskSet(); });
+      repeat(1, [&] { return b.Sideboard(); });
+      return;
+    case RoomKind::kSparse: repeat(1, [&] { return b.DeskSet(); }); return;
+    case RoomKind::kNonStandard:
+      repeat(rng.UniformInt(1, 2), [&] { return b.Lounge(true); });
+      repeat(rng.UniformInt(1, 2), [&] { return b.Sideboard(); });
+      return;
+    case RoomKind::kMixed:
+    case RoomKind::kCluttered: break;
+  }
+  // Mixed: every room gets a desk or a table with seats (the evidence the method relies on), then
+  // a mix by floor area.
+  for (int tries = 0; tries < 10; ++tries)
+    if (rng.Chance(0.6) ? b.DeskSet() : b.DiningSet()) break;
+  bool kitchen = false, bed = false;
+  for (int g = 1; g < groups; ++g) {
+    const double r = rng.Uniform();
+    if (r < 0.35) b.DeskSet();
+    else if (r < 0.5) b.DiningSet();
+    else if (r < 0.65) b.Lounge();
+    else if (r < 0.8 && !kitchen) kitchen = b.Kitchen();
+    else if (r < 0.9 && !bed && area > 14) bed = b.Bedroom();
+    else b.DeskSet();
+  }
+}
 
 }  // namespace
 
@@ -543,24 +612,9 @@ void GenerateLayout(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
       if (b.Window(rng.UniformInt(0, 3))) ++i;
   }
 
-  // Furniture groups: always a desk or a dining set, then a mix by floor area.
-  const double area = s.width * s.depth;
-  const int groups = cfg.furniture_groups > 0 ? cfg.furniture_groups : std::clamp(static_cast<int>(area / 5.0), 2, 8);
-  // Every room gets a desk or a table with seats: the evidence the method relies on.
-  for (int tries = 0; tries < 10; ++tries)
-    if (rng.Chance(0.6) ? b.DeskSet() : b.DiningSet()) break;
-  bool kitchen = false, bed = false;
-  for (int g = 1; g < groups; ++g) {
-    const double r = rng.Uniform();
-    if (r < 0.35) b.DeskSet();
-    else if (r < 0.5) b.DiningSet();
-    else if (r < 0.65) b.Lounge();
-    else if (r < 0.8 && !kitchen) kitchen = b.Kitchen();
-    else if (r < 0.9 && !bed && area > 14) bed = b.Bedroom();
-    else b.DeskSet();
-  }
+  PlaceGroups(cfg, rng, s, b);
   if (cfg.distractors) {
-    const int storage = rng.UniformInt(1, 3);
+    const int storage = cfg.room_kind == RoomKind::kCluttered ? rng.UniformInt(4, 7) : rng.UniformInt(1, 3);
     for (int i = 0; i < storage; ++i) b.ShelfOrCabinet();
     // Pictures: one try on every wall, then a few more anywhere.
     for (int w = 0; w < 4; ++w) b.Poster(w);

@@ -8,6 +8,7 @@
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/pipeline/colmap_runner.hpp"
+#include "support/box_room.hpp"
 #include "support/cli.hpp"
 #include "support/test_util.hpp"
 
@@ -132,11 +133,71 @@ TEST(Cli, StrechaFountainIsRefusedAndTheAlignedModelWritten) {
   EXPECT_EQ(unscaled.images.size(), 11u);
 }
 
+// Three table tops at one height in a room with no ceiling: tables, counters or seats at three
+// scales, nothing to choose. Refused with exit 5 naming --accept-best; with it, the best reading
+// with "status": "ambiguous", its posterior and the alternatives, and the metric model written.
+TEST(Cli, AcceptBestWritesAnAmbiguousScale) {
+  PointCloud room = test::BoxRoomScan(Eigen::Vector3f(5, 4, 2.7f), 0.03f);
+  PointCloud open;  // the ceiling removed
+  for (const auto& p : room.positions)
+    if (p.z() < 2.65f) open.positions.push_back(p);
+  for (const Eigen::Vector2f c : {Eigen::Vector2f(1.2f, 1.0f), Eigen::Vector2f(3.5f, 1.0f), Eigen::Vector2f(2.4f, 3.0f)})
+    for (float x = -0.6f; x <= 0.6f; x += 0.02f)
+      for (float y = -0.35f; y <= 0.35f; y += 0.02f) open.positions.emplace_back(c.x() + x, c.y() + y, 0.74f);
+  test::TempDir dir;
+  WritePly(open, dir / "room.ply");
+  const std::string ws = (dir / "ws").string();
+  const auto refused = RunCli({"scale", "--cloud", (dir / "room.ply").string(), "--workspace", ws, "--quiet"});
+  EXPECT_EQ(refused.rc, ExitCode(ErrorKind::kScaleUndetermined)) << refused.out;
+  EXPECT_NE(refused.out.find("--accept-best"), std::string::npos) << refused.out;
+  const auto best =
+      RunCli({"scale", "--cloud", (dir / "room.ply").string(), "--workspace", ws, "--accept-best", "--quiet"});
+  ASSERT_EQ(best.rc, 0) << best.out;
+  EXPECT_NE(best.out.find("AMBIGUOUS"), std::string::npos) << best.out;
+  const auto t = nlohmann::json::parse(std::ifstream(dir / "ws" / "metric" / "transform.json"));
+  EXPECT_EQ(t["status"], "ambiguous");
+  EXPECT_LT(t["posterior"].get<double>(), 0.6);
+  EXPECT_FALSE(t["alternatives"].empty());
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "ws" / "metric" / "fused.ply"));
+  // The report says so, and measure takes the ambiguous scale as a scale.
+  std::ifstream html(dir / "ws" / "report.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("ambiguous"), std::string::npos);
+  EXPECT_EQ(RunCli({"measure", "--workspace", ws, "--quiet"}).rc, 0);
+}
+
+// Issue #15's confident wrong answer: the same frames with their factory calibration fixed read a
+// 0.70 m desk as a bed top and gave -9.1 % with an interval excluding the truth, while the priors
+// held the standards' tolerances. With the spreads of real pieces and heavy tails: +2.75 %, sigma
+// 4.3 %, the interval holding the motion capture's scale.
+TEST(Cli, TumFramesWithTheirFactoryCalibrationAreNotConfidentlyWrong) {
+  METRICSFM_REQUIRE_COLMAP();
+  METRICSFM_REQUIRE_SHARED_DATA(tum, "tum_fr3_long_office");
+  test::TempDir dir;
+  const std::string ws = (dir / "ws").string();
+  const auto run = RunCli({"run", "--images", (tum / "rgb").string(), "--workspace", ws, "--camera-model", "PINHOLE",
+                           "--camera-params", "535.4,539.2,320.1,247.6", "--fix-intrinsics", "--quiet"});
+  ASSERT_EQ(run.rc, 0) << run.out;
+  const auto transform = nlohmann::json::parse(std::ifstream(dir / "ws" / "metric" / "transform.json"));
+  EXPECT_EQ(transform["status"], "ok");
+  const auto eval = RunCli({"evaluate", "--model", ws + "/metric", "--reference-poses",
+                            (tum / "groundtruth.txt").string(), "--out", (dir / "eval").string(), "--quiet"});
+  ASSERT_EQ(eval.rc, 0) << eval.out;
+  const auto e = nlohmann::json::parse(std::ifstream(dir / "eval" / "eval.json"));
+  const double err = e["scale_error_pct"].get<double>();
+  std::printf("TUM fr3 with the factory calibration: scale error %+.2f %%, %s\n", err,
+              transform["explanation"].get<std::string>().c_str());
+  EXPECT_LT(std::abs(err), 3.0);
+  const double s = transform["scale"].get<double>(), truth = s / (1 + err / 100);
+  EXPECT_LE(transform["scale_interval95"][0].get<double>(), truth);
+  EXPECT_GE(transform["scale_interval95"][1].get<double>(), truth);
+}
+
 // Issue #6's real-data figure: the 17 TUM fr3 frames end to end, scored against the motion capture.
 // The plain floor under the desks reconstructs sparsely (about 1 % of the cloud): the scale stage
 // takes it as the floor because the cameras stand 1.66 m above it at the desks' scale. The whole
-// pipeline is deterministic (one fusion thread), so this is one figure, not one draw: +1.89 % (dense
-// working size 410 px, fusion 0.5 %, scene planes; +1.29 % at 400 px / 1 %).
+// pipeline is deterministic (one fusion thread), so this is one figure, not one draw: +0.37 % since
+// the priors hold real spreads (17 Dec; +1.89 % with the standards' tolerances).
 TEST(Cli, TumFramesEndToEndWithinThreePercentOfTheMotionCapture) {
   METRICSFM_REQUIRE_COLMAP();
   METRICSFM_REQUIRE_SHARED_DATA(tum, "tum_fr3_long_office");

@@ -145,6 +145,54 @@ TEST(Estimator, AFloorSeenInPartsNeedsTheCamerasToConfirmIt) {
   EXPECT_NE(msg.find("no floor was found"), std::string::npos) << msg;
 }
 
+TEST(Estimator, OneUnusualPieceWeakensTheReadingButCannotFlipIt) {
+  // A low desk (70 cm) and a high chair (53 cm) among standard pieces, as real rooms hold: the
+  // heavy tails keep them from pulling the scale, and they count for less than a standard piece.
+  const PriorTable priors = BundledPriors();
+  std::vector<PlaneSegment> segs;
+  int id = 0;
+  for (double h : {0.46, 0.47, 0.45, 0.74, 0.75, 0.70, 0.53}) segs.push_back(Horizontal(id++, 2.5 * h));
+  const ScaleEstimate e = EstimateScale(segs, {}, priors);
+  EXPECT_NEAR(e.scale * 2.5, 1.0, 0.012);
+  EXPECT_EQ(e.status, "ok");
+  double w_standard = 0, w_high_chair = 0;
+  for (const auto& ev : e.evidence) {
+    if (ev.segment == 0) w_standard = ev.weight;
+    if (ev.segment == 6) w_high_chair = ev.weight;
+  }
+  EXPECT_GT(w_standard, 0);
+  EXPECT_LT(w_high_chair, 0.5 * w_standard);  // explained by the chair class's tail, weakly
+
+  // A plain Gaussian can only drop it to the background (2.6 sd out, past where the background
+  // explains it better): the tail keeps it as weak evidence for the reading it fits.
+  PriorTable plain = priors;
+  for (auto& c : plain.classes) c.tail_weight = 0;
+  const ScaleEstimate p = EstimateScale(segs, {}, plain);
+  EXPECT_NEAR(p.scale * 2.5, 1.0, 0.012);
+  for (const auto& ev : p.evidence)
+    if (ev.segment == 6) EXPECT_EQ(ev.cls, "background");
+}
+
+TEST(Estimator, AcceptBestWritesTheBestReadingAsAmbiguous) {
+  // Three tops at one height: tables, counters or seats at three scales. Refused by default ...
+  const PriorTable priors = BundledPriors();
+  const std::vector<PlaneSegment> segs = {Horizontal(0, 0.74), Horizontal(1, 0.74), Horizontal(2, 0.74)};
+  const std::string msg = ErrorMessage([&] { EstimateScale(segs, {}, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("--accept-best"), std::string::npos) << msg;
+  // ... and with accept_best the best reading, its posterior and the alternatives.
+  ScaleOptions opt;
+  opt.accept_best = true;
+  const ScaleEstimate e = EstimateScale(segs, {}, priors, opt);
+  EXPECT_EQ(e.status, "ambiguous");
+  ASSERT_GE(e.modes.size(), 2u);
+  EXPECT_LT(e.modes[0].posterior, opt.min_mode_posterior);
+  ASSERT_FALSE(e.warnings.empty());
+  EXPECT_EQ(e.warnings[0].rfind("ambiguous", 0), 0u) << e.warnings[0];
+  // A room that decides stays "ok" with the option set; too little evidence is still refused.
+  EXPECT_EQ(EstimateScale(Room(1), {}, priors, opt).status, "ok");
+  EXPECT_THROW(EstimateScale({Horizontal(0, 0.46)}, {}, priors, opt), Error);
+}
+
 TEST(Estimator, RefusalsNameWhatIsMissing) {
   const PriorTable priors = BundledPriors();
   ScaleContext no_floor;

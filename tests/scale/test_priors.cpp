@@ -26,6 +26,16 @@ TEST(Priors, BundledTableHoldsTheStandards) {
   EXPECT_EQ(school->marks, (std::vector<double>{0.26, 0.31, 0.35, 0.38, 0.43, 0.46}));  // EN 1729-1
   EXPECT_FALSE(school->enabled);
   EXPECT_TRUE(t.Find("chair_seat")->enabled);
+  // Real pieces stray from the standards: each class carries a heavy tail (docs/scale.md).
+  EXPECT_NEAR(t.Find("table_top")->tail_weight, 0.1, 1e-12);
+  EXPECT_NEAR(t.Find("chair_seat")->tail_sd_factor, 3.0, 1e-12);
+  EXPECT_GE(t.Find("table_top")->sd, 0.02);   // the thesis measured desk tops at 72-80 cm
+  EXPECT_GE(t.Find("chair_seat")->sd, 0.025);  // and accepted seats at 45-53 cm
+  const PriorTable own = ParsePriors(R"({"format": "metricsfm-furniture-priors", "tail_weight": 0.2,
+      "classes": [{"name": "a", "mean": 0.5, "sd": 0.01}, {"name": "b", "mean": 0.8, "sd": 0.01, "tail_weight": 0}]})",
+                                     "own.json", "");
+  EXPECT_NEAR(own.Find("a")->tail_weight, 0.2, 1e-12);  // the table's default
+  EXPECT_EQ(own.Find("b")->tail_weight, 0.0);            // a class's own value wins
   for (const auto& c : t.classes) {
     EXPECT_FALSE(c.source.empty()) << c.name;
     EXPECT_GT(c.sd, 0) << c.name;
@@ -85,6 +95,10 @@ TEST(Priors, MalformedTablesAreRefused) {
        "no class is enabled"},
       {R"({"format": "metricsfm-furniture-priors", "background_weight": 1.5, "classes": [{"name": "a", "mean": 0.5, "sd": 0.01}]})",
        "background_weight"},
+      {R"({"format": "metricsfm-furniture-priors", "tail_weight": 0.7, "classes": [{"name": "a", "mean": 0.5, "sd": 0.01}]})",
+       "tail_weight"},
+      {R"({"format": "metricsfm-furniture-priors", "classes": [{"name": "a", "mean": 0.5, "sd": 0.01, "tail_sd_factor": 1}]})",
+       "\"tail_sd_factor\" must lie in 1-10"},
   };
   for (const auto& c : cases) {
     const std::string msg = ErrorMessage([&] { ParsePriors(c.json, "user.json", ""); });

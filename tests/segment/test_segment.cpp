@@ -54,6 +54,41 @@ double LabelAgreement(const std::vector<int>& a, const std::vector<int>& b, std:
 
 }  // namespace
 
+// The room's scan with its ceiling kept only inside one corner rectangle holding `share` of it.
+PointCloud WithPartialCeiling(const test::SynthRoomInput& room, double share) {
+  const double side = std::sqrt(share);
+  PointCloud out;
+  for (std::size_t i = 0; i < room.cloud.size(); ++i) {
+    const Eigen::Vector3f& p = room.cloud.positions[i];  // identity transform: metres, floor at 0
+    const bool ceiling = p.z() > room.scene.ceiling - 0.02;
+    if (ceiling && (p.x() > side * room.scene.width || p.y() > side * room.scene.depth)) continue;
+    out.positions.push_back(p);
+  }
+  return out;
+}
+
+TEST_F(SegmentTest, ASparselyCapturedCeilingIsStillTheCeiling) {
+  // A scan that caught a fifth of the ceiling: the layer is far below the floor's share, yet it is
+  // the highest extensive level with nothing above it. With no ceiling at all, nothing is flagged
+  // (the walls rise above every furniture top).
+  for (std::uint64_t seed : {2, 5}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const auto room = test::MakeSynthRoom(seed, 0.03, test::Similarity{});
+    const Segmentation seg = SegmentPlanes(WithPartialCeiling(room, 0.2), SegmentOptions{});
+    ASSERT_TRUE(seg.ceiling_height.has_value());
+    EXPECT_NEAR(*seg.ceiling_height, room.scene.ceiling, 0.01);
+    for (const auto& s : seg.segments)
+      if (s.is_ceiling)
+        EXPECT_GT(s.height, room.scene.ceiling - 0.03) << "spread " << s.height_spread << " n " << s.num_points << " ext "
+                                                      << s.extent.transpose() << " area " << s.area;
+    SegmentOptions old_rule;
+    old_rule.ceiling_min_sparse_area_ratio = 1.0;  // the share-of-the-floor rule alone misses it
+    EXPECT_FALSE(SegmentPlanes(WithPartialCeiling(room, 0.2), old_rule).ceiling_height.has_value());
+    const Segmentation none = SegmentPlanes(WithPartialCeiling(room, 0.0), SegmentOptions{});
+    EXPECT_FALSE(none.ceiling_height.has_value()) << *none.ceiling_height;
+  }
+}
+
 TEST_F(SegmentTest, GeneratedRoomFloorCeilingWallsAndFurnitureTops) {
   const auto room = test::MakeSynthRoom(2, 0.02, test::Similarity{});
   const SynthScene& sc = room.scene;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
@@ -118,6 +120,41 @@ TEST(Synth, LayoutInvariantsOverManySeeds) {
       }
     }
   }
+}
+
+TEST(Synth, RoomKindsFurnishAsNamed) {
+  // Counts of each class over 6 seeds per kind: what the scale corpus relies on each kind to hold.
+  auto count = [](RoomKind kind, std::uint64_t seed) {
+    SynthConfig cfg = SynthPreset("default");
+    cfg.seed = seed;
+    cfg.room_kind = kind;
+    std::map<FurnitureClass, int> n;
+    for (const auto& o : GenerateScene(cfg).objects) ++n[o.cls];
+    return n;
+  };
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    auto sparse = count(RoomKind::kSparse, seed);
+    EXPECT_EQ(sparse[FurnitureClass::kDesk], 1);
+    EXPECT_EQ(sparse[FurnitureClass::kChair] + sparse[FurnitureClass::kOfficeChair], 1);
+    EXPECT_EQ(sparse[FurnitureClass::kTable] + sparse[FurnitureClass::kSofa] + sparse[FurnitureClass::kBed], 0);
+    auto odd = count(RoomKind::kNonStandard, seed);
+    for (FurnitureClass c : {FurnitureClass::kDesk, FurnitureClass::kTable, FurnitureClass::kChair,
+                             FurnitureClass::kOfficeChair, FurnitureClass::kStool, FurnitureClass::kSofa,
+                             FurnitureClass::kBed, FurnitureClass::kCounter})
+      EXPECT_EQ(odd[c], 0) << FurnitureClassName(c);
+    EXPECT_GE(odd[FurnitureClass::kLoungeChair], 1);
+    auto kitchen = count(RoomKind::kKitchenDiner, seed);
+    EXPECT_EQ(kitchen[FurnitureClass::kCounter], 1);
+    EXPECT_EQ(kitchen[FurnitureClass::kTable], 1);
+    EXPECT_GE(count(RoomKind::kOffice, seed)[FurnitureClass::kDesk], 2);
+    EXPECT_EQ(count(RoomKind::kBedroom, seed)[FurnitureClass::kBed], 1);
+    EXPECT_EQ(count(RoomKind::kLiving, seed)[FurnitureClass::kSofa], 1);
+  }
+  EXPECT_EQ(ParseRoomKind("kitchen_diner"), RoomKind::kKitchenDiner);
+  const std::string msg = test::ErrorMessage([] { ParseRoomKind("garage"); }, ErrorKind::kUsage);
+  EXPECT_NE(msg.find("--room-kind"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("nonstandard"), std::string::npos) << msg;
 }
 
 TEST(Synth, ExactHeightsPutEveryClassAtItsMean) {

@@ -40,15 +40,16 @@ double ReadPointSpacing(const std::filesystem::path& file);
 
 // ---------------------------------------------------------------- WS/metric/transform.json
 struct TransformRecord {
-  std::string status;                  // "ok" or "undetermined"
+  std::string status;                  // "ok", "ambiguous" (the best reading, asked for) or "undetermined"
   std::string reason;                  // undetermined: why
   double scale = 0, scale_sigma = 0, lo95 = 0, hi95 = 0;
   Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();  // ok: input -> metric; undetermined: input -> aligned
   double posterior = 0;
   std::string explanation, region;
   std::vector<std::string> warnings;
+  bool metric() const { return status == "ok" || status == "ambiguous"; }  // a scale was written
 };
-// status "ok": the metric result of RunScale (docs/scale.md lists every key).
+// status "ok" or "ambiguous": the metric result of RunScale (docs/scale.md lists every key).
 void WriteTransformJson(const std::filesystem::path& file, const MetricResult& result, const AlignedScene& scene,
                         const MetricOptions& options);
 // status "undetermined": the reason and the input -> aligned matrix of the unscaled model.
