@@ -476,42 +476,40 @@ class Builder {
     return false;
   }
 
-  // A low sideboard or TV cabinet against a wall: a top at no standard height.
-  bool Sideboard() {
-    const double w = rng_.Uniform(1.2, 1.9), d = rng_.Uniform(0.4, 0.5), top = DrawHeight(cfg_.heights.sideboard, rng_);
+  // A free stretch of some wall for a w x d box up to `top`, reserved: its centre and yaw.
+  bool ReserveAgainstWall(double w, double d, double top, Vector2d& c, double& yaw) {
     for (int attempt = 0; attempt < 40; ++attempt) {
       const int wi = rng_.UniformInt(0, 3);
       if (WallLength(wi) < w + 0.3) continue;
       const double along = rng_.Uniform(w / 2 + 0.1, WallLength(wi) - w / 2 - 0.1);
       if (!ReserveWall(wi, along - w / 2, along + w / 2, top)) continue;
-      Vector2d c;
-      double yaw;
       WallPlace(wi, along, d, c, yaw);
       if (!Reserve({c, {w / 2, d / 2}, yaw})) { wall_used_.pop_back(); continue; }
-      Cabinet(c, yaw, w, d, top, FurnitureClass::kSideboard);
       return true;
     }
     return false;
+  }
+
+  // A low sideboard or TV cabinet against a wall: a top at no standard height.
+  bool Sideboard() {
+    const double w = rng_.Uniform(1.2, 1.9), d = rng_.Uniform(0.4, 0.5), top = DrawHeight(cfg_.heights.sideboard, rng_);
+    Vector2d c;
+    double yaw;
+    if (!ReserveAgainstWall(w, d, top, c, yaw)) return false;
+    Cabinet(c, yaw, w, d, top, FurnitureClass::kSideboard);
+    return true;
   }
 
   bool ShelfOrCabinet() {
     const bool shelf = rng_.Chance(0.5);
     const double w = rng_.Uniform(0.6, 1.2), d = shelf ? rng_.Uniform(0.28, 0.4) : rng_.Uniform(0.4, 0.55);
     const double h = shelf ? rng_.Uniform(1.2, std::min(2.1, s_.ceiling - 0.2)) : rng_.Uniform(0.55, 1.15);
-    for (int attempt = 0; attempt < 40; ++attempt) {
-      const int wi = rng_.UniformInt(0, 3);
-      if (WallLength(wi) < w + 0.3) continue;
-      const double along = rng_.Uniform(w / 2 + 0.1, WallLength(wi) - w / 2 - 0.1);
-      if (!ReserveWall(wi, along - w / 2, along + w / 2, h)) continue;
-      Vector2d c;
-      double yaw;
-      WallPlace(wi, along, d, c, yaw);
-      if (!Reserve({c, {w / 2, d / 2}, yaw})) { wall_used_.pop_back(); continue; }
-      if (shelf) Shelf(c, yaw, w, d, h);
-      else Cabinet(c, yaw, w, d, h);
-      return true;
-    }
-    return false;
+    Vector2d c;
+    double yaw;
+    if (!ReserveAgainstWall(w, d, h, c, yaw)) return false;
+    if (shelf) Shelf(c, yaw, w, d, h);
+    else Cabinet(c, yaw, w, d, h);
+    return true;
   }
 
   std::vector<Footprint> used_;
