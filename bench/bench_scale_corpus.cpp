@@ -29,6 +29,7 @@
 #include "support/random_transforms.hpp"
 #include "support/truth_model.hpp"
 #include "support/scene_segments.hpp"
+#include "support/synth_room.hpp"
 
 using namespace metricsfm;
 
@@ -54,23 +55,13 @@ FurnitureHeights SurveyedHeights() {
   return h;
 }
 
-// Laser scans rarely hold the whole ceiling: keep only the ceiling points inside a random
-// rectangle holding `share` of its area.
+// Laser scans rarely hold the whole ceiling: keep only a random rectangle holding `share` of it.
 PointCloud PartialCeiling(const PointCloud& scan, const SynthScene& scene, double share, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 1);
   const double side = std::sqrt(share);
   const double w = side * scene.width, d = side * scene.depth;
   const double x0 = u(rng) * (scene.width - w), y0 = u(rng) * (scene.depth - d);
-  PointCloud out;
-  for (std::size_t i = 0; i < scan.size(); ++i) {
-    const Eigen::Vector3d p = scan.positions[i].cast<double>();
-    const bool ceiling = p.z() > scene.ceiling - 0.02;
-    if (ceiling && !(p.x() >= x0 && p.x() <= x0 + w && p.y() >= y0 && p.y() <= y0 + d)) continue;
-    out.positions.push_back(scan.positions[i]);
-    if (scan.has_colors()) out.colors.push_back(scan.colors[i]);
-    if (scan.has_normals()) out.normals.push_back(scan.normals[i]);
-  }
-  return out;
+  return test::KeepCeilingInside(scan, scene, {x0, y0}, {x0 + w, y0 + d});
 }
 
 struct Oracle {

@@ -74,22 +74,20 @@ double UpSignEvidence(const geometry::PlaneAnalysis& a, const std::vector<PlaneI
 
 // Without cameras: the axis of the dominant Manhattan frame that is most likely up. Each large
 // plane's normal is a candidate, scored by the area parallel or perpendicular to it; of the
-// best frame's (up to) three axes, up is the one with the most (completed) parallel area per extent of the
-// cloud along it (rooms are lower than they are wide, and floor, ceiling and furniture tops
-// add up to more area than a pair of walls), weighted by how lopsided the furniture is along
-// it (furniture stands on the floor; it lines both walls of a pair). `ambiguity` gets the
-// second-best score over the best.
+// best frame's (up to) three axes, up is the one with the most (completed) parallel area per
+// squared extent of the cloud along it (rooms are lower than they are wide, and floor, ceiling
+// and furniture tops add up to more area than a pair of walls), weighted by how lopsided the
+// furniture is along it (furniture stands on the floor; it lines both walls of a pair).
+// `ambiguity` gets the second-best score over the best.
 Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const geometry::PlaneAnalysis& a, double* ambiguity) {
   const double c = std::cos(10 * kDeg), s = std::sin(10 * kDeg);
-  auto support = [&](const Eigen::Vector3d& u, double* parallel) {
-    double par = 0, perp = 0;
+  auto support = [&](const Eigen::Vector3d& u) {
+    double area = 0;
     for (const auto& p : planes) {
       const double d = std::abs(p.normal.dot(u));
-      if (d >= c) par += p.weight;
-      if (d <= s) perp += p.weight;
+      if (d >= c || d <= s) area += p.weight;
     }
-    if (parallel) *parallel = par;
-    return par + perp;
+    return area;
   };
   const std::size_t cands = std::min<std::size_t>(planes.size(), 12);
   std::vector<std::size_t> order(planes.size());
@@ -98,7 +96,7 @@ Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const geometry
   double best = -1;
   Eigen::Vector3d axis0 = planes[order[0]].normal;
   for (std::size_t k = 0; k < cands; ++k) {
-    const double sc = support(planes[order[k]].normal, nullptr);
+    const double sc = support(planes[order[k]].normal);
     if (sc > best) best = sc, axis0 = planes[order[k]].normal;
   }
   // The other axes: the largest plane perpendicular to axis0, then the cross product.
@@ -111,16 +109,11 @@ Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const geometry
       axes.push_back(axis0.cross(b).normalized());
       break;
     }
-  auto extent = [&](const Eigen::Vector3d& u) {
-    std::vector<double> h(a.voxels.size());
-    for (std::size_t i = 0; i < h.size(); ++i) h[i] = u.dot(a.voxels[i].cast<double>());
-    std::sort(h.begin(), h.end());
-    return std::max(1e-30, h[h.size() - 1 - h.size() / 100] - h[h.size() / 100]);
-  };
-  // The parallel area as if the box were whole: of its two end faces (floor and ceiling, or a pair
-  // of walls) the larger counts twice, since captures miss one end far more often than both (a
-  // scan sees a fifth of the ceiling, never less than most of the floor); the rest as it is.
-  auto completed_area = [&](const Eigen::Vector3d& u) {
+  // The cloud's extent along u (1 % to 99 % of the voxels), and its parallel area as if the box
+  // were whole: of its two end faces (floor and ceiling, or a pair of walls) the larger counts
+  // twice, since captures miss one end far more often than both (a scan sees a fifth of the
+  // ceiling, never less than most of the floor); the rest as it is.
+  auto extent_and_area = [&](const Eigen::Vector3d& u, double& area) {
     std::vector<double> h(a.voxels.size());
     for (std::size_t i = 0; i < h.size(); ++i) h[i] = u.dot(a.voxels[i].cast<double>());
     std::sort(h.begin(), h.end());
@@ -131,13 +124,14 @@ Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const geometry
       const double z = u.dot(p.centroid);
       (z < lo + band ? low : z > hi - band ? high : middle) += p.weight;
     }
-    return 2 * std::max(low, high) + middle;
+    area = 2 * std::max(low, high) + middle;
+    return std::max(1e-30, hi - lo);
   };
   double best_score = -1, second = 0;
   Eigen::Vector3d up = axis0;
   for (const auto& ax : axes) {
-    const double par = completed_area(ax);
-    const double e = extent(ax);
+    double par = 0;
+    const double e = extent_and_area(ax, par);
     const double score = par / (e * e) * (0.25 + std::abs(UpSignEvidence(a, planes, ax)));
     if (score > best_score) {
       second = std::max(second, best_score);

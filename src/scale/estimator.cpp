@@ -243,49 +243,55 @@ KindsOfHeight Kinds(const Mixture& mix, const Refined& best) {
 // One kind of height (seats only, table tops only) has no ratio between kinds to check it: the
 // room's height and the cameras' chose its class, and all its pieces may be one unusual model
 // (lounge chairs read as sofas), so the interval is that class's own spread, not its spread over
-// the square root of the pieces. Returns the warning that says so, or "".
-std::string OneKindOfHeight(const Mixture& mix, const Refined& best, const std::vector<ScaleMode>& modes,
-                            const ScaleOptions& opt, double& rel_sigma) {
+// the square root of the pieces; a warning says so.
+void WidenForOneKindOfHeight(const Mixture& mix, const Refined& best, const ScaleOptions& opt, ScaleEstimate& est) {
   const KindsOfHeight k = Kinds(mix, best);
-  if (k.ratio >= opt.min_height_ratio) return "";
-  rel_sigma = std::max(rel_sigma, k.max_rel_sd);
-  return "one kind of furniture height only (" + modes[0].explanation +
-         "): the room's height and the cameras chose its class, and the interval is the class's own spread (" +
-         Fmt(100 * k.max_rel_sd, 2) + " %); a second kind of furniture would narrow it";
+  if (k.ratio >= opt.min_height_ratio) return;
+  est.rel_sigma = std::max(est.rel_sigma, k.max_rel_sd);
+  est.warnings.push_back("one kind of furniture height only (" + est.modes[0].explanation +
+                         "): the room's height and the cameras chose its class, and the interval is the class's own "
+                         "spread (" + Fmt(100 * k.max_rel_sd, 2) + " %); a second kind of furniture would narrow it");
+}
+
+// A reading the evidence does not decide: refused with "scale undetermined: <refusal>", or, with
+// accept_best, kept with status "ambiguous" and the warning "ambiguous: <kept>".
+void RefuseOrKeepAmbiguous(ScaleEstimate& est, const ScaleOptions& opt, const std::string& refusal,
+                           const std::string& kept) {
+  if (!opt.accept_best)
+    throw Error(ErrorKind::kScaleUndetermined,
+                "scale undetermined: " + refusal + " (or --accept-best writes the best reading as ambiguous)");
+  est.status = "ambiguous";
+  est.warnings.push_back("ambiguous: " + kept + "; written because the best reading was asked for");
 }
 
 // An interval wider than +/- 1.96 max_rel_sigma is no measurement: seats alone (5.4 % spread) or
 // a sofa alone cannot tell a lounge chair from a standard seat, and classes that disagree widen
-// sigma past it. Refused, or kept as "ambiguous" with accept_best.
+// sigma past it.
 void CheckPrecise(ScaleEstimate& est, const ScaleOptions& opt) {
   if (est.rel_sigma <= opt.max_rel_sigma) return;
   const std::string what = "the best reading (" + est.modes[0].explanation + ") fixes the scale only to +/- " +
                            Fmt(100 * kZ95 * est.rel_sigma, 2) + " % (95 %), wider than +/- " +
                            Fmt(100 * kZ95 * opt.max_rel_sigma, 2) + " %";
-  if (!opt.accept_best)
-    throw Error(ErrorKind::kScaleUndetermined,
-                "scale undetermined: " + what + "; a second kind of furniture (seats and table tops, a counter) would "
-                "decide (or --accept-best writes the best reading as ambiguous)");
-  est.status = "ambiguous";
-  est.warnings.push_back("ambiguous: " + what + "; written because the best reading was asked for");
+  RefuseOrKeepAmbiguous(est, opt, what + "; a second kind of furniture (seats and table tops, a counter) would decide",
+                        what);
 }
 
-// Undetermined: too little evidence, or several scales explain the heights about equally; with
-// accept_best the latter is an answer of status "ambiguous" (returns the warning that says so).
-std::string CheckDecided(const Refined& best, const std::vector<ScaleMode>& modes, const ScaleOptions& opt) {
+// Undetermined: too little evidence (always refused), or several scales explain the heights about
+// equally.
+void CheckDecided(const Refined& best, const ScaleOptions& opt, ScaleEstimate& est) {
+  const std::vector<ScaleMode>& modes = est.modes;
   if (best.assigned < opt.min_assigned) {
     throw Error(ErrorKind::kScaleUndetermined,
                 "scale undetermined: only " + std::to_string(best.assigned) + " segment" +
                     (best.assigned == 1 ? "" : "s") + " fit a furniture class (" + modes[0].explanation +
                     "); at least " + std::to_string(opt.min_assigned) + " are needed");
   }
-  if (modes[0].posterior >= opt.min_mode_posterior) return "";
-  if (opt.accept_best)
-    return "ambiguous: the best reading holds only " + Fmt(modes[0].posterior, 2) + " of the posterior (" +
-           Readings(modes) + "); written because the best reading was asked for";
-  throw Error(ErrorKind::kScaleUndetermined,
-              "scale undetermined: the heights fit several scales about equally (" + Readings(modes) +
-                  "); a second kind of furniture would decide (or --accept-best writes the best reading as ambiguous)");
+  if (modes[0].posterior >= opt.min_mode_posterior) return;
+  RefuseOrKeepAmbiguous(est, opt,
+                        "the heights fit several scales about equally (" + Readings(modes) +
+                            "); a second kind of furniture would decide",
+                        "the best reading holds only " + Fmt(modes[0].posterior, 2) + " of the posterior (" +
+                            Readings(modes) + ")");
 }
 
 // A partial floor counts only when the cameras at the estimated scale stand where hand-held
@@ -344,17 +350,12 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
   ScaleEstimate est;
   est.region = priors.region;
   const Refined best = RankModes(mix, cc.classes, grid, peaks, ModeMasses(profile, peaks), opt, est.modes);
-  const std::string ambiguous = CheckDecided(best, est.modes, opt);
-  if (!ambiguous.empty()) {
-    est.status = "ambiguous";
-    est.warnings.push_back(ambiguous);
-  }
+  CheckDecided(best, opt, est);
   est.scale = std::exp(best.u);
   if (partial_floor)
     est.warnings.push_back(CheckCamerasAboveFloor(ctx, opt, median_camera, est.scale, est.modes[0].explanation));
   est.rel_sigma = best.rel_sigma;
-  const std::string one_kind = OneKindOfHeight(mix, best, est.modes, opt, est.rel_sigma);
-  if (!one_kind.empty()) est.warnings.push_back(one_kind);
+  WidenForOneKindOfHeight(mix, best, opt, est);
   CheckPrecise(est, opt);
   est.lo95 = std::exp(best.u - kZ95 * est.rel_sigma);
   est.hi95 = std::exp(best.u + kZ95 * est.rel_sigma);

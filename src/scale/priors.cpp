@@ -136,7 +136,6 @@ void ApplyRegion(const json& c, FurniturePrior& p, const std::set<std::string>& 
   }
 }
 
-// classes[i]; `names` collects the names seen so far (a class listed twice is refused).
 struct Tail {
   double weight = 0, sd_factor = 3;
 };
@@ -155,6 +154,7 @@ Tail ParseTail(const json& j, Tail tail, const std::string& source, const std::s
   return tail;
 }
 
+// classes[i]; `names` collects the names seen so far (a class listed twice is refused).
 FurniturePrior ParseClass(const json& c, std::size_t i, const std::set<std::string>& regions, const std::string& region,
                           std::set<std::string>& names, const std::string& source, const Tail& table_tail) {
   std::string where = "classes[" + std::to_string(i) + "]";

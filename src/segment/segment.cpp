@@ -207,12 +207,16 @@ void MeasureSegments(const PointCloud& aligned, const std::vector<Eigen::Matrix3
 // it) is extensive and has almost nothing of the cloud above it, or -1.
 int SparseCeiling(const PointCloud& aligned, const SegmentOptions& options, double tol_base, double max_area,
                   double max_extent, const Segmentation& seg) {
-  std::vector<float> z;
-  z.reserve(aligned.size());
-  for (const auto& p : aligned.positions)
-    if (std::isfinite(p.z())) z.push_back(p.z());
-  if (z.empty()) return -1;
-  std::sort(z.begin(), z.end());
+  std::vector<float> z;  // the cloud's heights, sorted once a layer passes the plan checks
+  auto share_above = [&](double height) {
+    if (z.empty()) {
+      z.reserve(aligned.size());
+      for (const auto& p : aligned.positions)
+        if (std::isfinite(p.z())) z.push_back(p.z());
+      std::sort(z.begin(), z.end());
+    }
+    return z.empty() ? 1.0 : static_cast<double>(z.end() - std::upper_bound(z.begin(), z.end(), height)) / z.size();
+  };
   int best = -1;
   for (const auto& s : seg.segments) {
     if (s.kind != SegmentClass::kHorizontal || s.height <= std::max(options.min_ceiling_height, tol_base)) continue;
@@ -228,11 +232,8 @@ int SparseCeiling(const PointCloud& aligned, const SegmentOptions& options, doub
         lo = lo.cwiseMin(t.centroid.head<2>() - r);
         hi = hi.cwiseMax(t.centroid.head<2>() + r);
       }
-    if ((hi - lo).maxCoeff() < 0.3 * max_extent) continue;
-    const double above = static_cast<double>(z.end() - std::upper_bound(z.begin(), z.end(), s.height + tol));
-    if (layer_area >= options.ceiling_min_sparse_area_ratio * max_area &&
-        above <= options.ceiling_max_above_share * static_cast<double>(z.size()))
-      best = s.id;
+    if ((hi - lo).maxCoeff() < 0.3 * max_extent || layer_area < options.ceiling_min_sparse_area_ratio * max_area) continue;
+    if (share_above(s.height + tol) <= options.ceiling_max_above_share) best = s.id;
   }
   return best;
 }
@@ -261,6 +262,8 @@ void FlagFloorAndCeiling(const PointCloud& aligned, const SegmentOptions& option
   if (sparse >= 0 && (top < 0 || seg.segments[static_cast<std::size_t>(sparse)].height >
                                      seg.segments[static_cast<std::size_t>(top)].height))
     top = sparse;
+  const double top_height = top >= 0 ? seg.segments[static_cast<std::size_t>(top)].height : 0;
+  const double top_spread = top >= 0 ? seg.segments[static_cast<std::size_t>(top)].height_spread : 0;
   double ceil_w = 0, ceil_h = 0;
   for (auto& s : seg.segments) {
     if (s.kind != SegmentClass::kHorizontal) continue;
@@ -268,9 +271,8 @@ void FlagFloorAndCeiling(const PointCloud& aligned, const SegmentOptions& option
     s.is_floor = std::abs(s.height) <= tol;
     // Level with the ceiling: within the two segments' own spreads, at least a voxel (a third of
     // the floor's tolerance: an upper cabinet's top 15 cm below a sparse ceiling is not part of it).
-    const PlaneSegment& t = seg.segments[static_cast<std::size_t>(top >= 0 ? top : 0)];
-    const double ceil_tol = std::max(tol_base / 3, 2.0 * std::max(s.height_spread, t.height_spread));
-    if (top >= 0 && std::abs(s.height - t.height) <= ceil_tol && !s.is_floor) {
+    const double ceil_tol = std::max(tol_base / 3, 2.0 * std::max(s.height_spread, top_spread));
+    if (top >= 0 && std::abs(s.height - top_height) <= ceil_tol && !s.is_floor) {
       s.is_ceiling = true;
       ceil_w += static_cast<double>(s.num_points);
       ceil_h += static_cast<double>(s.num_points) * s.height;

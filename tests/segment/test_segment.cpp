@@ -54,17 +54,12 @@ double LabelAgreement(const std::vector<int>& a, const std::vector<int>& b, std:
 
 }  // namespace
 
-// The room's scan with its ceiling kept only inside one corner rectangle holding `share` of it.
+// The room's scan (identity transform: metres) with its ceiling kept only inside one corner
+// rectangle holding `share` of it.
 PointCloud WithPartialCeiling(const test::SynthRoomInput& room, double share) {
   const double side = std::sqrt(share);
-  PointCloud out;
-  for (std::size_t i = 0; i < room.cloud.size(); ++i) {
-    const Eigen::Vector3f& p = room.cloud.positions[i];  // identity transform: metres, floor at 0
-    const bool ceiling = p.z() > room.scene.ceiling - 0.02;
-    if (ceiling && (p.x() > side * room.scene.width || p.y() > side * room.scene.depth)) continue;
-    out.positions.push_back(p);
-  }
-  return out;
+  return test::KeepCeilingInside(room.cloud, room.scene, Eigen::Vector2d::Constant(-1),
+                                 {side * room.scene.width, side * room.scene.depth});
 }
 
 TEST_F(SegmentTest, ASparselyCapturedCeilingIsStillTheCeiling) {
@@ -77,10 +72,10 @@ TEST_F(SegmentTest, ASparselyCapturedCeilingIsStillTheCeiling) {
     const Segmentation seg = SegmentPlanes(WithPartialCeiling(room, 0.2), SegmentOptions{});
     ASSERT_TRUE(seg.ceiling_height.has_value());
     EXPECT_NEAR(*seg.ceiling_height, room.scene.ceiling, 0.01);
-    for (const auto& s : seg.segments)
-      if (s.is_ceiling)
-        EXPECT_GT(s.height, room.scene.ceiling - 0.03) << "spread " << s.height_spread << " n " << s.num_points << " ext "
-                                                      << s.extent.transpose() << " area " << s.area;
+    for (const auto& s : seg.segments) {
+      if (!s.is_ceiling) continue;
+      EXPECT_GT(s.height, room.scene.ceiling - 0.03) << "n " << s.num_points << " area " << s.area;
+    }
     SegmentOptions old_rule;
     old_rule.ceiling_min_sparse_area_ratio = 1.0;  // the share-of-the-floor rule alone misses it
     EXPECT_FALSE(SegmentPlanes(WithPartialCeiling(room, 0.2), old_rule).ceiling_height.has_value());

@@ -56,4 +56,18 @@ double FloorError(const SynthRoomInput& room, const Alignment& al) {
   return std::abs(height) / (room.to_input.scale * room.mean_camera_height);
 }
 
+PointCloud KeepCeilingInside(const PointCloud& scan, const SynthScene& scene, const Eigen::Vector2d& keep_min,
+                             const Eigen::Vector2d& keep_max) {
+  PointCloud out;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const Eigen::Vector3d p = scan.positions[i].cast<double>();
+    const bool inside = (p.head<2>().array() >= keep_min.array()).all() && (p.head<2>().array() <= keep_max.array()).all();
+    if (p.z() > scene.ceiling - 0.02 && !inside) continue;
+    out.positions.push_back(scan.positions[i]);
+    if (scan.has_colors()) out.colors.push_back(scan.colors[i]);
+    if (scan.has_normals()) out.normals.push_back(scan.normals[i]);
+  }
+  return out;
+}
+
 }  // namespace metricsfm::test

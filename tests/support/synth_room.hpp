@@ -28,6 +28,11 @@ SynthRoomInput MakeSynthRoom(std::uint64_t seed, double spacing, const Similarit
 PointCloud Transform(const PointCloud& cloud, const Similarity& sim);
 Reconstruction Transform(const Reconstruction& model, const Similarity& sim);
 
+// A scan (metres, the scene's frame) whose ceiling is kept only inside `keep` in plan: scans
+// rarely hold the whole ceiling. Colours and normals follow their points.
+PointCloud KeepCeilingInside(const PointCloud& scan, const SynthScene& scene, const Eigen::Vector2d& keep_min,
+                             const Eigen::Vector2d& keep_max);
+
 // Angle between two directions, degrees.
 double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
