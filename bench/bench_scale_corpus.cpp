@@ -111,6 +111,28 @@ struct Row {
   Oracle oracle;
 };
 
+// METRICSFM_CORPUS_SET="class_correlation=0.5,min_mode_posterior=0.7,background_weight=0.3": one
+// corpus run per setting, to walk a default and see which survive the corpus (docs/benchmarks.md).
+void ApplySettings(const char* spec, ScaleOptions& so, PriorTable& priors) {
+  std::string rest = spec ? spec : "";
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    const std::string item = rest.substr(0, comma);
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    const std::size_t eq = item.find('=');
+    const std::string key = item.substr(0, eq);
+    const double v = eq == std::string::npos ? NAN : std::atof(item.c_str() + eq + 1);
+    if (key == "class_correlation") so.class_correlation = v;
+    else if (key == "min_mode_posterior") so.min_mode_posterior = v;
+    else if (key == "max_rel_sigma") so.max_rel_sigma = v;
+    else if (key == "min_height_ratio") so.min_height_ratio = v;
+    else if (key == "use_room_priors") so.use_room_priors = v != 0;
+    else if (key == "background_weight") priors.background_weight = v;
+    else throw Error(ErrorKind::kUsage, "METRICSFM_CORPUS_SET: unknown setting \"" + key + "\"");
+  }
+  so.Check();
+}
+
 Row ScaleOne(const PointCloud& cloud, const Reconstruction* cameras, const Similarity& to_input, const PriorTable& priors,
              const std::string& name) {
   Row r;
@@ -133,6 +155,7 @@ Row ScaleOne(const PointCloud& cloud, const Reconstruction* cameras, const Simil
     in.model = cameras;
     MetricOptions mo;
     mo.priors = priors;
+    ApplySettings(std::getenv("METRICSFM_CORPUS_SET"), mo.scale, mo.priors);
     mo.scale.accept_best = true;
     const MetricResult m = ComputeMetric(in, mo);
     r.status = m.status;

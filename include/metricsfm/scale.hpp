@@ -77,7 +77,7 @@ struct ScaleContext {
 };
 
 struct ScaleOptions {
-  double class_correlation = 0.3;   // correlation of heights of one class within a room (0..1)
+  double class_correlation = 0.5;   // correlation of heights of one class within a room (0..1)
   double min_mode_posterior = 0.6;  // refuse when the best mode holds less posterior than this ...
   bool accept_best = false;         // ... unless set: the best reading, with status "ambiguous"
   int min_assigned = 2;             // refuse when fewer segments fit a furniture class
@@ -112,6 +112,18 @@ struct ScaleEvidence {
   double weight = 0;                // share of this segment in the estimate (sums to 1), 0 = unused
 };
 
+// A weak room cue (the ceiling's height, the cameras' median height above the floor): never a
+// reading of its own, it only ranks the readings the furniture leaves open. `contribution` is
+// what it added, in nats of log posterior, to the chosen reading over the runner-up (0 with one).
+struct ScaleCue {
+  std::string name;                 // "ceiling_height" or "camera_height"
+  double value_model = 0;           // model units above the floor
+  double value_m = 0;               // the same at the estimated scale
+  double prior_median_m = 0;        // log-normal prior: median and sd of log
+  double prior_log_sd = 0;
+  double contribution = 0;
+};
+
 struct ScaleMode {
   double scale = 0;
   double posterior = 0;             // share of the posterior mass (modes sum to 1)
@@ -128,6 +140,7 @@ struct ScaleEstimate {
   double lo95 = 0, hi95 = 0;        // 95 % interval of s
   std::vector<ScaleEvidence> evidence;   // every candidate segment, assigned or not
   std::vector<ScaleMode> modes;          // best first; modes[0] is the estimate's
+  std::vector<ScaleCue> cues;            // the room cues that were used
   std::string region;
   std::vector<std::string> warnings;     // e.g. the floor was seen only in parts
 };

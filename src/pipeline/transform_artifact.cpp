@@ -46,6 +46,11 @@ void WriteTransformJson(const fs::path& file, const MetricResult& r, const Align
   for (std::size_t i = 1; i < est.modes.size(); ++i)
     alternatives.push_back({{"scale", est.modes[i].scale}, {"posterior", est.modes[i].posterior},
                             {"explanation", est.modes[i].explanation}});
+  json cues = json::array();
+  for (const auto& c : est.cues)
+    cues.push_back({{"cue", c.name}, {"value_model", c.value_model}, {"value_m", c.value_m},
+                    {"prior_median_m", c.prior_median_m}, {"prior_log_sd", c.prior_log_sd},
+                    {"contribution", c.contribution}});
   const Similarity& T = r.input_to_metric;
   const json j = {{"status", r.status},
                   {"scale", T.scale},
@@ -56,6 +61,7 @@ void WriteTransformJson(const fs::path& file, const MetricResult& r, const Align
                   {"matrix", Rows(T.Matrix())},
                   {"evidence", ev},
                   {"background", background},
+                  {"cues", cues},
                   {"alternatives", alternatives},
                   {"posterior", est.modes.empty() ? 1.0 : est.modes[0].posterior},
                   {"explanation", est.modes.empty() ? "" : est.modes[0].explanation},

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/scale.hpp"
@@ -19,11 +20,15 @@ using scale_internal::Mixture;
 using scale_internal::Observation;
 using scale_internal::Refined;
 
-// Weak room priors, used only to rank modes: ceilings 2.2-3.7 m, hand-held cameras 1-2 m.
-constexpr double kCeilingLogMean = 0.993251773010283;     // log 2.7 m
-constexpr double kCeilingLogSd = 0.18;
-constexpr double kCameraLogMean = 0.371563556432483;      // log 1.45 m
-constexpr double kCameraLogSd = 0.25;
+// Weak room priors from real spreads, used only to rank modes: ceilings 2.2-3.3 m (95 %; homes
+// 2.4-2.7 m, offices 2.6-3.0 m, older buildings higher), the median height of hand-held cameras
+// 1.2-1.7 m (photos and video are taken between chest and eye level).
+struct RoomCuePrior {
+  const char* name;
+  double median_m, log_sd;
+};
+constexpr RoomCuePrior kCeilingCue{"ceiling_height", 2.7, 0.10};
+constexpr RoomCuePrior kCameraCue{"camera_height", 1.43, 0.09};
 constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % quantile of the normal
 
 std::string Fmt(double v, int prec = 3) {
@@ -100,17 +105,33 @@ Grid SearchGrid(const Mixture& mix, const ScaleContext& ctx, const ScaleOptions&
   return g;
 }
 
+double CueLogPrior(const RoomCuePrior& cue, double u, double value_model) {
+  if (!(value_model > 0)) return 0;
+  const double z = (u + std::log(value_model / cue.median_m)) / cue.log_sd;
+  return -0.5 * z * z;
+}
+
 double RoomLogPrior(double u, const ScaleContext& ctx, double median_camera) {
-  double lp = 0;
-  if (ctx.ceiling_height > 0) {
-    const double z = (u + std::log(ctx.ceiling_height) - kCeilingLogMean) / kCeilingLogSd;
-    lp += -0.5 * z * z;
+  return CueLogPrior(kCeilingCue, u, ctx.ceiling_height) + CueLogPrior(kCameraCue, u, median_camera);
+}
+
+// The room cues at the chosen scale, each with what it added to the chosen reading over the
+// runner-up.
+std::vector<ScaleCue> RoomCues(const ScaleContext& ctx, double median_camera, const std::vector<ScaleMode>& modes) {
+  std::vector<ScaleCue> cues;
+  const double u = std::log(modes[0].scale);
+  for (const auto& [prior, value] : {std::pair{kCeilingCue, ctx.ceiling_height}, std::pair{kCameraCue, median_camera}}) {
+    if (!(value > 0)) continue;
+    ScaleCue c;
+    c.name = prior.name;
+    c.value_model = value;
+    c.value_m = value * modes[0].scale;
+    c.prior_median_m = prior.median_m;
+    c.prior_log_sd = prior.log_sd;
+    if (modes.size() > 1) c.contribution = CueLogPrior(prior, u, value) - CueLogPrior(prior, std::log(modes[1].scale), value);
+    cues.push_back(c);
   }
-  if (median_camera > 0) {
-    const double z = (u + std::log(median_camera) - kCameraLogMean) / kCameraLogSd;
-    lp += -0.5 * z * z;
-  }
-  return lp;
+  return cues;
 }
 
 struct Profile {
@@ -360,6 +381,7 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
   est.lo95 = std::exp(best.u - kZ95 * est.rel_sigma);
   est.hi95 = std::exp(best.u + kZ95 * est.rel_sigma);
   est.evidence = Evidence(mix, cc.classes, best, est.scale);
+  if (opt.use_room_priors) est.cues = RoomCues(ctx, median_camera, est.modes);
   return est;
 }
 

@@ -98,6 +98,13 @@ TEST_F(Metric, WritesTheMetricModel) {
   for (const auto& e : j["evidence"])
     for (const char* k : {"segment", "class", "height_model", "height_m", "prior_mean_m", "prior_sigma_m", "weight"})
       EXPECT_TRUE(e.contains(k)) << k;
+  // The room cues that ranked the readings: the ceiling and the cameras, at the metric scale.
+  ASSERT_EQ(j["cues"].size(), 2u);
+  EXPECT_EQ(j["cues"][0]["cue"], "ceiling_height");
+  EXPECT_NEAR(j["cues"][0]["value_m"].get<double>(), c.scene.ceiling, 0.03 * c.scene.ceiling);
+  EXPECT_EQ(j["cues"][1]["cue"], "camera_height");
+  EXPECT_GT(j["cues"][1]["value_m"].get<double>(), 1.2);
+  EXPECT_LT(j["cues"][1]["value_m"].get<double>(), 1.8);
   // The metric model: z up, floor at 0, metres: camera heights as in the truth.
   const Reconstruction metric = ReadModel(dir / "metric");
   const Reconstruction truth = test::TruthModel(c.scene);

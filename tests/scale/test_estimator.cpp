@@ -90,14 +90,14 @@ TEST(Estimator, ClassRatiosRejectTheWrongMode) {
 }
 
 TEST(Estimator, RoomPriorsRankModes) {
-  // One chair and one counter-or-table pair is ambiguous alone; a 2.6 m ceiling picks the reading.
+  // Three tops at one height are tables or counters alone; a 2.6 m ceiling picks the reading,
+  // cameras at 1.5 m confirm it, and each cue says what it added.
   const PriorTable priors = BundledPriors();
   std::vector<PlaneSegment> segs = {Horizontal(0, 0.74), Horizontal(1, 0.74), Horizontal(2, 0.74)};
   const std::string msg = ErrorMessage([&] { EstimateScale(segs, {}, priors); }, ErrorKind::kScaleUndetermined);
   EXPECT_NE(msg.find("several scales"), std::string::npos) << msg;
   ScaleContext ctx;
   ctx.ceiling_height = 2.6;
-  ctx.camera_heights = {1.5, 1.4, 1.6, 1.5};
   ScaleOptions opt;
   opt.min_mode_posterior = 0.3;
   const ScaleEstimate e = EstimateScale(segs, ctx, priors, opt);
@@ -108,6 +108,24 @@ TEST(Estimator, RoomPriorsRankModes) {
   EXPECT_LE(sum, 1.0 + 1e-9);
   EXPECT_GT(e.modes[0].posterior, e.modes[1].posterior);
   EXPECT_GT(std::abs(e.modes[1].scale - e.scale), 0.1 * e.scale);
+  ASSERT_EQ(e.cues.size(), 1u);
+  EXPECT_EQ(e.cues[0].name, "ceiling_height");
+  EXPECT_NEAR(e.cues[0].value_m, 2.6 * e.scale, 1e-9);
+  EXPECT_GT(e.cues[0].contribution, 0.5);  // nats for the table reading over the counter one
+
+  ctx.camera_heights = {1.5, 1.4, 1.6, 1.5};
+  const ScaleEstimate both = EstimateScale(segs, ctx, priors, opt);
+  EXPECT_NEAR(both.scale, 1.0, 0.05);
+  EXPECT_GT(both.modes[0].posterior, e.modes[0].posterior);
+  ASSERT_EQ(both.cues.size(), 2u);
+  EXPECT_EQ(both.cues[1].name, "camera_height");
+  EXPECT_NEAR(both.cues[1].value_m, 1.5 * both.scale, 1e-9);
+
+  // Without room priors nothing decides between them.
+  ScaleOptions no_cues;
+  no_cues.use_room_priors = false;
+  const std::string off = ErrorMessage([&] { EstimateScale(segs, ctx, priors, no_cues); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(off.find("several scales"), std::string::npos) << off;
 }
 
 TEST(Estimator, AFloorSeenInPartsNeedsTheCamerasToConfirmIt) {
@@ -170,7 +188,9 @@ TEST(Estimator, OneUnusualPieceWeakensTheReadingButCannotFlipIt) {
   const ScaleEstimate p = EstimateScale(segs, {}, plain);
   EXPECT_NEAR(p.scale * 2.5, 1.0, 0.012);
   for (const auto& ev : p.evidence)
-    if (ev.segment == 6) EXPECT_EQ(ev.cls, "background");
+    if (ev.segment == 6) {
+      EXPECT_EQ(ev.cls, "background");
+    }
 }
 
 TEST(Estimator, AcceptBestWritesTheBestReadingAsAmbiguous) {
