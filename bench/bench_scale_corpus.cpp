@@ -223,23 +223,27 @@ void Summary(const std::vector<Row>& rows, const std::string& variant) {
               wrong, n, covered, answered, far_miss, nonstandard_refused, nonstandard, up_wrong);
 }
 
-// Posterior of the chosen reading (answered and ambiguous alike) against how often the reading was
-// right: the right classes (|error| <= 10 %, half the distance to the nearest other reading: tables
-// and counters are 23 % apart), and within 5 %.
+// Posterior of the chosen reading (answered and ambiguous alike, then answered only) against how
+// often the reading was right: the right classes (|error| <= 10 %, half the distance to the
+// nearest other reading: tables and counters are 23 % apart), and within 5 %.
 void Calibration(const std::vector<Row>& rows) {
   const double edges[] = {0, 0.5, 0.6, 0.8, 0.9, 0.95, 0.99, 1.0001};
-  std::printf("calibration: posterior bin | readings | right reading (|err| <= 10 %%) | within 5 %%\n");
+  std::printf("calibration: posterior bin | readings | right reading (|err| <= 10 %%) | within 5 %% | ok only: readings | right\n");
   for (int b = 0; b + 1 < 8; ++b) {
-    int k = 0, right = 0, close = 0;
+    int k = 0, right = 0, close = 0, k_ok = 0, right_ok = 0;
     for (const auto& r : rows)
       if (r.status != "refused" && r.posterior >= edges[b] && r.posterior < edges[b + 1]) {
+        const bool is_right = std::abs(r.error) <= 0.10;
         ++k;
-        right += std::abs(r.error) <= 0.10;
+        right += is_right;
         close += std::abs(r.error) <= 0.05;
+        k_ok += r.status == "ok";
+        right_ok += r.status == "ok" && is_right;
       }
     if (k)
-      std::printf("  [%.2f, %.2f)  %3d  %3d (%.0f %%)  %3d (%.0f %%)\n", edges[b], std::min(1.0, edges[b + 1]), k, right,
-                  100.0 * right / k, close, 100.0 * close / k);
+      std::printf("  [%.2f, %.2f)  %3d  %3d (%.0f %%)  %3d (%.0f %%)  %3d  %3d (%.0f %%)\n", edges[b],
+                  std::min(1.0, edges[b + 1]), k, right, 100.0 * right / k, close, 100.0 * close / k, k_ok, right_ok,
+                  k_ok ? 100.0 * right_ok / k_ok : 0.0);
   }
 }
 

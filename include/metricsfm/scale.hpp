@@ -129,6 +129,7 @@ struct ScaleMode {
   double posterior = 0;             // share of the posterior mass (modes sum to 1)
   int assigned = 0;                 // segments that fit a class at this scale
   std::string explanation;          // e.g. "3 chair_seat, 2 table_top"
+  std::string meaning;              // e.g. "the surfaces at 0.45-0.47 m are chair_seat (3), those at 0.74 m table_top (2)"
 };
 
 struct ScaleEstimate {

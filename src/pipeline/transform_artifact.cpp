@@ -45,7 +45,7 @@ void WriteTransformJson(const fs::path& file, const MetricResult& r, const Align
   EvidenceJson(r, scene, ev, background);
   for (std::size_t i = 1; i < est.modes.size(); ++i)
     alternatives.push_back({{"scale", est.modes[i].scale}, {"posterior", est.modes[i].posterior},
-                            {"explanation", est.modes[i].explanation}});
+                            {"explanation", est.modes[i].explanation}, {"meaning", est.modes[i].meaning}});
   json cues = json::array();
   for (const auto& c : est.cues)
     cues.push_back({{"cue", c.name}, {"value_model", c.value_model}, {"value_m", c.value_m},
@@ -65,6 +65,7 @@ void WriteTransformJson(const fs::path& file, const MetricResult& r, const Align
                   {"alternatives", alternatives},
                   {"posterior", est.modes.empty() ? 1.0 : est.modes[0].posterior},
                   {"explanation", est.modes.empty() ? "" : est.modes[0].explanation},
+                  {"meaning", est.modes.empty() ? "" : est.modes[0].meaning},
                   {"estimator_scale", est.scale},
                   {"region", opt.priors.region},
                   {"priors", opt.priors.file.empty() ? "bundled" : opt.priors.file.string()},

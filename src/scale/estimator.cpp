@@ -227,18 +227,35 @@ Refined RankModes(const Mixture& mix, const std::vector<FurniturePrior>& classes
     m.posterior = share;
     m.assigned = r.assigned;
     m.explanation = scale_internal::Explain(mix, classes, r.assignment);
+    m.meaning = scale_internal::Meaning(mix, classes, r.assignment, m.scale);
     modes.push_back(m);
   }
   return best;
 }
 
-// What each reading would mean, best first: "0.9871 (p 0.55, 3 chair_seat, 2 table_top)".
+// What each reading would mean, best first: "0.9871 (p 0.55: the surfaces at 0.45-0.47 m are
+// chair_seat (3), those at 0.74 m table_top (2))".
 std::string Readings(const std::vector<ScaleMode>& modes) {
   std::string alts;
   for (std::size_t i = 0; i < modes.size() && i < 3; ++i)
-    alts += (alts.empty() ? "" : "; ") + Fmt(modes[i].scale, 4) + " (p " + Fmt(modes[i].posterior, 2) + ", " +
-            modes[i].explanation + ")";
+    alts += (alts.empty() ? "" : "; ") + Fmt(modes[i].scale, 4) + " (p " + Fmt(modes[i].posterior, 2) + ": " +
+            modes[i].meaning + ")";
   return alts;
+}
+
+// What evidence would decide between the two best readings: the room's own height and the
+// cameras' under each (or that they were not seen), and furniture of another kind of height.
+std::string WhatWouldDecide(const std::vector<ScaleMode>& modes, const ScaleContext& ctx, double median_camera) {
+  std::string s = "a piece of another kind of height (a seat beside table tops, a counter beside a table)";
+  auto under_each = [&](const char* what, double value) {
+    return std::string(", or ") + what + " (" + Fmt(value * modes[0].scale) + " m under the first reading, " +
+           Fmt(value * modes[1].scale) + " m under the second)";
+  };
+  if (modes.size() < 2) return s + " would decide";
+  s += ctx.ceiling_height > 0 ? under_each("the ceiling's height, if it is unusual", ctx.ceiling_height)
+                              : ", or the ceiling, not seen here,";
+  if (median_camera > 0) s += under_each("the cameras' height", median_camera);
+  return s + " would decide";
 }
 
 // Ratio of the highest to the lowest prior mean among the classes the reading assigns (core
@@ -299,7 +316,8 @@ void CheckPrecise(ScaleEstimate& est, const ScaleOptions& opt) {
 
 // Undetermined: too little evidence (always refused), or several scales explain the heights about
 // equally.
-void CheckDecided(const Refined& best, const ScaleOptions& opt, ScaleEstimate& est) {
+void CheckDecided(const Refined& best, const ScaleContext& ctx, double median_camera, const ScaleOptions& opt,
+                  ScaleEstimate& est) {
   const std::vector<ScaleMode>& modes = est.modes;
   if (best.assigned < opt.min_assigned) {
     throw Error(ErrorKind::kScaleUndetermined,
@@ -309,8 +327,8 @@ void CheckDecided(const Refined& best, const ScaleOptions& opt, ScaleEstimate& e
   }
   if (modes[0].posterior >= opt.min_mode_posterior) return;
   RefuseOrKeepAmbiguous(est, opt,
-                        "the heights fit several scales about equally (" + Readings(modes) +
-                            "); a second kind of furniture would decide",
+                        "the heights fit several scales about equally (" + Readings(modes) + "); " +
+                            WhatWouldDecide(modes, ctx, median_camera),
                         "the best reading holds only " + Fmt(modes[0].posterior, 2) + " of the posterior (" +
                             Readings(modes) + ")");
 }
@@ -371,7 +389,7 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
   ScaleEstimate est;
   est.region = priors.region;
   const Refined best = RankModes(mix, cc.classes, grid, peaks, ModeMasses(profile, peaks), opt, est.modes);
-  CheckDecided(best, opt, est);
+  CheckDecided(best, ctx, median_camera, opt, est);
   est.scale = std::exp(best.u);
   if (partial_floor)
     est.warnings.push_back(CheckCamerasAboveFloor(ctx, opt, median_camera, est.scale, est.modes[0].explanation));

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <utility>
@@ -312,6 +313,26 @@ std::string Explain(const Mixture& mix, const std::vector<FurniturePrior>& class
   std::string s;
   for (const auto& [name, n] : counts) s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + name;
   return s.empty() ? "nothing" : s;
+}
+
+std::string Meaning(const Mixture& mix, const std::vector<FurniturePrior>& classes, const std::vector<int>& assignment,
+                    double scale) {
+  std::map<std::string, std::vector<double>> heights;
+  for (std::size_t i = 0; i < assignment.size(); ++i)
+    if (assignment[i] >= 0) heights[classes[mix.comps()[assignment[i]].cls].name].push_back(mix.obs()[i].height * scale);
+  auto metres = [](double v) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%.2f", v);
+    return std::string(buf);
+  };
+  std::string s;
+  for (auto& [name, h] : heights) {
+    std::sort(h.begin(), h.end());
+    const std::string lo = metres(h.front()), hi = metres(h.back());
+    s += std::string(s.empty() ? "the surfaces at " : ", those at ") + (lo == hi ? lo : lo + "-" + hi) + " m" +
+         (s.empty() ? " are " : " ") + name + " (" + std::to_string(h.size()) + ")";
+  }
+  return s.empty() ? "nothing fits" : s;
 }
 
 }  // namespace metricsfm::scale_internal

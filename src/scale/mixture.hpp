@@ -94,5 +94,9 @@ Refined RefineMode(const Mixture& mix, double u0, double rho);
 
 // "3 chair_seat, 2 table_top" for an assignment, or "nothing".
 std::string Explain(const Mixture& mix, const std::vector<FurniturePrior>& classes, const std::vector<int>& assignment);
+// What the assignment says the surfaces are at `scale` (metres per model unit): "the surfaces at
+// 0.45-0.47 m are chair_seat (3), those at 0.74 m table_top (2)", or "nothing fits".
+std::string Meaning(const Mixture& mix, const std::vector<FurniturePrior>& classes, const std::vector<int>& assignment,
+                    double scale);
 
 }  // namespace metricsfm::scale_internal

@@ -96,6 +96,10 @@ TEST(Estimator, RoomPriorsRankModes) {
   std::vector<PlaneSegment> segs = {Horizontal(0, 0.74), Horizontal(1, 0.74), Horizontal(2, 0.74)};
   const std::string msg = ErrorMessage([&] { EstimateScale(segs, {}, priors); }, ErrorKind::kScaleUndetermined);
   EXPECT_NE(msg.find("several scales"), std::string::npos) << msg;
+  // The refusal says what each reading means and what would decide.
+  EXPECT_NE(msg.find("the surfaces at 0.74 m are table_top (3)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("m are kitchen_counter (3)"), std::string::npos) << msg;  // a reading of its own
+  EXPECT_NE(msg.find("or the ceiling, not seen here,"), std::string::npos) << msg;
   ScaleContext ctx;
   ctx.ceiling_height = 2.6;
   ScaleOptions opt;
@@ -126,6 +130,14 @@ TEST(Estimator, RoomPriorsRankModes) {
   no_cues.use_room_priors = false;
   const std::string off = ErrorMessage([&] { EstimateScale(segs, ctx, priors, no_cues); }, ErrorKind::kScaleUndetermined);
   EXPECT_NE(off.find("several scales"), std::string::npos) << off;
+  // Tables and seats hold about equal shares (either may come first): under each, the ceiling and
+  // the cameras as they would be.
+  auto under_either = [&](const std::string& what, const std::string& value) {
+    return off.find(what + " (" + value + " m under the first reading") != std::string::npos ||
+           off.find(" m under the first reading, " + value + " m under the second)") != std::string::npos;
+  };
+  EXPECT_TRUE(under_either("the ceiling's height, if it is unusual", "2.6")) << off;
+  EXPECT_TRUE(under_either("the cameras' height", "1.5")) << off;
 }
 
 TEST(Estimator, AFloorSeenInPartsNeedsTheCamerasToConfirmIt) {
