@@ -302,6 +302,25 @@ void RefuseOrKeepAmbiguous(ScaleEstimate& est, const ScaleOptions& opt, const st
   est.warnings.push_back("ambiguous: " + kept + "; written because the best reading was asked for");
 }
 
+// A reading of one kind of height has only the room to choose its class: when the room disagrees
+// with it (its ceiling or its cameras more than 3 sd from where rooms have them: a ceiling outside
+// 2.0-3.6 m, cameras outside 1.1-1.9 m), nothing supports the class. A camera-less scan aligned on
+// its side reads a wall as the floor and a cabinet's side faces as worktops: the "ceiling" is then
+// the far wall, 6.6 m up.
+void CheckOneKindAgainstRoom(const Mixture& mix, const Refined& best, const ScaleContext& ctx, double median_camera,
+                             const ScaleOptions& opt, ScaleEstimate& est) {
+  if (!opt.use_room_priors || Kinds(mix, best).ratio >= opt.min_height_ratio) return;
+  constexpr double kImplausibleZ = 3;
+  for (const auto& [cue, value] : {std::pair{kCeilingCue, ctx.ceiling_height}, std::pair{kCameraCue, median_camera}}) {
+    if (!(CueLogPrior(cue, best.u, value) < -0.5 * kImplausibleZ * kImplausibleZ)) continue;
+    const std::string what = "one kind of furniture height only (" + est.modes[0].meaning + "), and at its scale the " +
+                             (cue.name == kCeilingCue.name ? std::string("ceiling stands ") : std::string("cameras stand ")) +
+                             Fmt(value * std::exp(best.u)) + " m above the floor, where no room has them";
+    RefuseOrKeepAmbiguous(est, opt, what + " (was the floor found, or a wall taken for it?)", what);
+    return;
+  }
+}
+
 // An interval wider than +/- 1.96 max_rel_sigma is no measurement: seats alone (5.4 % spread) or
 // a sofa alone cannot tell a lounge chair from a standard seat, and classes that disagree widen
 // sigma past it.
@@ -395,6 +414,7 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
     est.warnings.push_back(CheckCamerasAboveFloor(ctx, opt, median_camera, est.scale, est.modes[0].explanation));
   est.rel_sigma = best.rel_sigma;
   WidenForOneKindOfHeight(mix, best, opt, est);
+  CheckOneKindAgainstRoom(mix, best, ctx, median_camera, opt, est);
   CheckPrecise(est, opt);
   est.lo95 = std::exp(best.u - kZ95 * est.rel_sigma);
   est.hi95 = std::exp(best.u + kZ95 * est.rel_sigma);

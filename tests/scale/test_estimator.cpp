@@ -140,6 +140,35 @@ TEST(Estimator, RoomPriorsRankModes) {
   EXPECT_TRUE(under_either("the cameras' height", "1.5")) << off;
 }
 
+// Four long, narrow tops at one height fit only worktops (too long for seats, too narrow for
+// tables): one kind of height, whose class only the room can confirm. A room whose ceiling that
+// reading puts 3.9 m up does not (further up, no reading fits at all).
+TEST(Estimator, OneKindOfHeightTheRoomContradictsIsRefused) {
+  const PriorTable priors = BundledPriors();
+  std::vector<PlaneSegment> segs;
+  for (int i = 0; i < 4; ++i) {
+    PlaneSegment s = Horizontal(i, 0.455);
+    s.centroid = {5.0 * i, 0, 0.455};
+    s.extent = {1.6, 0.19, 0.0};
+    segs.push_back(s);
+  }
+  ScaleContext ctx;
+  ctx.ceiling_height = 1.3;  // 2.6 m as worktops
+  const ScaleEstimate e = EstimateScale(segs, ctx, priors);
+  EXPECT_NEAR(e.scale, 2.0, 0.04);
+  EXPECT_EQ(e.status, "ok");
+  EXPECT_NE(e.modes[0].explanation.find("4 kitchen_counter"), std::string::npos) << e.modes[0].explanation;
+
+  ctx.ceiling_height = 1.95;
+  const std::string msg = ErrorMessage([&] { EstimateScale(segs, ctx, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("one kind of furniture height only (the surfaces at 0.91 m are kitchen_counter (4))"),
+            std::string::npos) << msg;
+  EXPECT_NE(msg.find("ceiling stands 3.9 m above the floor, where no room has them"), std::string::npos) << msg;
+  ScaleOptions best;
+  best.accept_best = true;
+  EXPECT_EQ(EstimateScale(segs, ctx, priors, best).status, "ambiguous");
+}
+
 TEST(Estimator, AFloorSeenInPartsNeedsTheCamerasToConfirmIt) {
   const PriorTable priors = BundledPriors();
   const double f = 3.0;  // model units per metre
