@@ -95,7 +95,12 @@ void InitialRegistration(const EvalInputs& in, const EvalOptions& o, InitialAlig
     res.model_to_reference = Eigen::Matrix4d::Identity();
     res.alignment = "identity";
   } else if (init == InitialAlignment::kFeatures) {
-    res.model_to_reference = AlignByFeatures(in.cloud, in.reference, std::max(0.05, diag / 100), o.threads);
+    // A model with the scale stage's record is our metric model: z up, as the reference's up is given.
+    geometry::UpConstraint up;
+    up.reference_up = o.reference_up;
+    const bool metric_model = !in.record.transform_json.empty();
+    res.model_to_reference =
+        AlignByFeatures(in.cloud, in.reference, std::max(0.05, diag / 100), o.threads, metric_model ? &up : nullptr);
     res.alignment = "features";
   }
 }

@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <optional>
 #include <unordered_map>
 
 #include "metricsfm/error.hpp"
@@ -109,7 +111,8 @@ void EstimateNormals(PointCloud& cloud, double radius, int threads) {
   }
 }
 
-Eigen::Matrix4d AlignByFeatures(const PointCloud& model_in, const PointCloud& reference_in, double voxel, int threads) {
+Eigen::Matrix4d AlignByFeatures(const PointCloud& model_in, const PointCloud& reference_in, double voxel, int threads,
+                                const UpConstraint* up) {
   PointCloud model = Downsample(model_in, voxel), reference = Downsample(reference_in, voxel);
   if (model.size() < 50 || reference.size() < 50)
     throw Error(ErrorKind::kBadInput, "too few points for feature alignment after " + std::to_string(voxel) + " m voxels (" +
@@ -148,12 +151,23 @@ Eigen::Matrix4d AlignByFeatures(const PointCloud& model_in, const PointCloud& re
   ransac.setSimilarityThreshold(0.9f);
   ransac.setMaxCorrespondenceDistance(2.0 * voxel);
   ransac.setInlierFraction(0.25f);
-  pcl::PointCloud<pcl::PointNormal> aligned;
-  ransac.align(aligned);
-  if (!ransac.hasConverged())
+  // PCL's RANSAC draws from std::rand: each attempt seeds it, so that a run is reproducible.
+  std::optional<Eigen::Matrix4d> first;
+  for (unsigned attempt = 0; attempt < (up ? 8u : 1u); ++attempt) {
+    std::srand(1 + attempt);
+    pcl::PointCloud<pcl::PointNormal> aligned;
+    ransac.align(aligned);
+    if (!ransac.hasConverged()) continue;
+    const Eigen::Matrix4d T = ransac.getFinalTransformation().cast<double>();
+    if (!first) first = T;
+    if (!up) break;
+    const double cos_tilt = (T.block<3, 3>(0, 0) * up->model_up.normalized()).dot(up->reference_up.normalized());
+    if (cos_tilt >= std::cos(up->max_tilt_deg * M_PI / 180)) return T;
+  }
+  if (!first)
     throw Error(ErrorKind::kBadInput, "automatic alignment found no consistent rigid motion between the model and the reference "
                                       "(no overlap, or too little structure): give --reference-poses or an initial transform");
-  return ransac.getFinalTransformation().cast<double>();
+  return *first;
 }
 
 IcpResult RefineIcp(const std::vector<Eigen::Vector3f>& model, const PointCloud& reference, const Eigen::Matrix4d& initial,

@@ -18,10 +18,19 @@ PointCloud Downsample(const PointCloud& cloud, double voxel);
 // (0: all cores).
 void EstimateNormals(PointCloud& cloud, double radius, int threads = 0);
 
-// Rigid model -> reference by FPFH features and RANSAC on clouds downsampled at `voxel`.
+// Gravity known on both sides (a metric model is z up; the reference's up is given): a motion
+// that tilts one onto the other by more than max_tilt_deg is a false match of the features.
+struct UpConstraint {
+  Eigen::Vector3d model_up = Eigen::Vector3d::UnitZ(), reference_up = Eigen::Vector3d::UnitZ();
+  double max_tilt_deg = 20;
+};
+
+// Rigid model -> reference by FPFH features and RANSAC on clouds downsampled at `voxel`. With
+// `up`, RANSAC is rerun (up to 8 times, each from its own seed) until a motion keeps the up
+// within the constraint; if none does, the first consistent motion found is returned as it is.
 // Throws kBadInput when no consistent alignment is found.
 Eigen::Matrix4d AlignByFeatures(const PointCloud& model, const PointCloud& reference, double voxel,
-                                int threads = 0);
+                                int threads = 0, const UpConstraint* up = nullptr);
 
 struct IcpOptions {
   std::vector<double> radii_m;  // correspondence radii, coarse to fine
