@@ -6,6 +6,6 @@ configure_file(bundled_priors.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/bundled_priors.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${METRICSFM_PRIORS_FILE})
 
 metricsfm_add_stage(scale
-  SOURCES priors.cpp estimator.cpp mixture.cpp combine.cpp scale_options.cpp
+  SOURCES priors.cpp estimator.cpp mixture.cpp room_cues.cpp combine.cpp scale_options.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/bundled_priors.cpp
   DEPS metricsfm_segment metricsfm_io metricsfm_common nlohmann_json::nlohmann_json Eigen3::Eigen)

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <utility>
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/scale.hpp"
 #include "mixture.hpp"
+#include "room_cues.hpp"
 
 namespace metricsfm {
 namespace {
@@ -19,16 +19,12 @@ using scale_internal::Component;
 using scale_internal::Mixture;
 using scale_internal::Observation;
 using scale_internal::Refined;
+using scale_internal::FindImplausibleCue;
+using scale_internal::ImplausibleCue;
+using scale_internal::kCeilingCue;
+using scale_internal::RoomCues;
+using scale_internal::RoomLogPrior;
 
-// Weak room priors from real spreads, used only to rank modes: ceilings 2.2-3.3 m (95 %; homes
-// 2.4-2.7 m, offices 2.6-3.0 m, older buildings higher), the median height of hand-held cameras
-// 1.2-1.7 m (photos and video are taken between chest and eye level).
-struct RoomCuePrior {
-  const char* name;
-  double median_m, log_sd;
-};
-constexpr RoomCuePrior kCeilingCue{"ceiling_height", 2.7, 0.10};
-constexpr RoomCuePrior kCameraCue{"camera_height", 1.43, 0.09};
 constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % quantile of the normal
 
 std::string Fmt(double v, int prec = 3) {
@@ -103,35 +99,6 @@ Grid SearchGrid(const Mixture& mix, const ScaleContext& ctx, const ScaleOptions&
   g.step = std::max(opt.grid_step, (umax - umin) / 200000.0);
   g.n = static_cast<std::size_t>(std::ceil((umax - umin) / g.step)) + 1;
   return g;
-}
-
-double CueLogPrior(const RoomCuePrior& cue, double u, double value_model) {
-  if (!(value_model > 0)) return 0;
-  const double z = (u + std::log(value_model / cue.median_m)) / cue.log_sd;
-  return -0.5 * z * z;
-}
-
-double RoomLogPrior(double u, const ScaleContext& ctx, double median_camera) {
-  return CueLogPrior(kCeilingCue, u, ctx.ceiling_height) + CueLogPrior(kCameraCue, u, median_camera);
-}
-
-// The room cues at the chosen scale, each with what it added to the chosen reading over the
-// runner-up.
-std::vector<ScaleCue> RoomCues(const ScaleContext& ctx, double median_camera, const std::vector<ScaleMode>& modes) {
-  std::vector<ScaleCue> cues;
-  const double u = std::log(modes[0].scale);
-  for (const auto& [prior, value] : {std::pair{kCeilingCue, ctx.ceiling_height}, std::pair{kCameraCue, median_camera}}) {
-    if (!(value > 0)) continue;
-    ScaleCue c;
-    c.name = prior.name;
-    c.value_model = value;
-    c.value_m = value * modes[0].scale;
-    c.prior_median_m = prior.median_m;
-    c.prior_log_sd = prior.log_sd;
-    if (modes.size() > 1) c.contribution = CueLogPrior(prior, u, value) - CueLogPrior(prior, std::log(modes[1].scale), value);
-    cues.push_back(c);
-  }
-  return cues;
 }
 
 struct Profile {
@@ -310,15 +277,12 @@ void RefuseOrKeepAmbiguous(ScaleEstimate& est, const ScaleOptions& opt, const st
 void CheckOneKindAgainstRoom(const Mixture& mix, const Refined& best, const ScaleContext& ctx, double median_camera,
                              const ScaleOptions& opt, ScaleEstimate& est) {
   if (!opt.use_room_priors || Kinds(mix, best).ratio >= opt.min_height_ratio) return;
-  constexpr double kImplausibleZ = 3;
-  for (const auto& [cue, value] : {std::pair{kCeilingCue, ctx.ceiling_height}, std::pair{kCameraCue, median_camera}}) {
-    if (!(CueLogPrior(cue, best.u, value) < -0.5 * kImplausibleZ * kImplausibleZ)) continue;
-    const std::string what = "one kind of furniture height only (" + est.modes[0].meaning + "), and at its scale the " +
-                             (cue.name == kCeilingCue.name ? std::string("ceiling stands ") : std::string("cameras stand ")) +
-                             Fmt(value * std::exp(best.u)) + " m above the floor, where no room has them";
-    RefuseOrKeepAmbiguous(est, opt, what + " (was the floor found, or a wall taken for it?)", what);
-    return;
-  }
+  const ImplausibleCue bad = FindImplausibleCue(best.u, ctx, median_camera, 3.0);
+  if (!bad.cue) return;
+  const std::string what = "one kind of furniture height only (" + est.modes[0].meaning + "), and at its scale the " +
+                           (bad.cue == &kCeilingCue ? std::string("ceiling stands ") : std::string("cameras stand ")) +
+                           Fmt(bad.value_m) + " m above the floor, where no room has them";
+  RefuseOrKeepAmbiguous(est, opt, what + " (was the floor found, or a wall taken for it?)", what);
 }
 
 // An interval wider than +/- 1.96 max_rel_sigma is no measurement: seats alone (5.4 % spread) or
