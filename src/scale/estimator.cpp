@@ -245,19 +245,6 @@ KindsOfHeight Kinds(const Mixture& mix, const Refined& best) {
   return k;
 }
 
-// One kind of height (seats only, table tops only) has no ratio between kinds to check it: the
-// room's height and the cameras' chose its class, and all its pieces may be one unusual model
-// (lounge chairs read as sofas), so the interval is that class's own spread, not its spread over
-// the square root of the pieces; a warning says so.
-void WidenForOneKindOfHeight(const Mixture& mix, const Refined& best, const ScaleOptions& opt, ScaleEstimate& est) {
-  const KindsOfHeight k = Kinds(mix, best);
-  if (k.ratio >= opt.min_height_ratio) return;
-  est.rel_sigma = std::max(est.rel_sigma, k.max_rel_sd);
-  est.warnings.push_back("one kind of furniture height only (" + est.modes[0].explanation +
-                         "): the room's height and the cameras chose its class, and the interval is the class's own "
-                         "spread (" + Fmt(100 * k.max_rel_sd, 2) + " %); a second kind of furniture would narrow it");
-}
-
 // A reading the evidence does not decide: refused with "scale undetermined: <refusal>", or, with
 // accept_best, kept with status "ambiguous" and the warning "ambiguous: <kept>".
 void RefuseOrKeepAmbiguous(ScaleEstimate& est, const ScaleOptions& opt, const std::string& refusal,
@@ -269,14 +256,23 @@ void RefuseOrKeepAmbiguous(ScaleEstimate& est, const ScaleOptions& opt, const st
   est.warnings.push_back("ambiguous: " + kept + "; written because the best reading was asked for");
 }
 
-// A reading of one kind of height has only the room to choose its class: when the room disagrees
-// with it (its ceiling or its cameras more than 3 sd from where rooms have them: a ceiling outside
-// 2.0-3.6 m, cameras outside 1.1-1.9 m), nothing supports the class. A camera-less scan aligned on
-// its side reads a wall as the floor and a cabinet's side faces as worktops: the "ceiling" is then
-// the far wall, 6.6 m up.
-void CheckOneKindAgainstRoom(const Mixture& mix, const Refined& best, const ScaleContext& ctx, double median_camera,
-                             const ScaleOptions& opt, ScaleEstimate& est) {
-  if (!opt.use_room_priors || Kinds(mix, best).ratio >= opt.min_height_ratio) return;
+// One kind of height (seats only, table tops only) has no ratio between kinds to check it: the
+// room's height and the cameras' chose its class, and all its pieces may be one unusual model
+// (lounge chairs read as sofas), so the interval is that class's own spread, not its spread over
+// the square root of the pieces; a warning says so. When the room disagrees with the reading (its
+// ceiling or its cameras more than 3 sd from where rooms have them: a ceiling outside 2.0-3.6 m,
+// cameras outside 1.1-1.9 m), nothing supports the class: refused or ambiguous. A camera-less scan
+// aligned on its side reads a wall as the floor and a cabinet's side faces as worktops: the
+// "ceiling" is then the far wall, 6.6 m up.
+void OneKindOfHeight(const Mixture& mix, const Refined& best, const ScaleContext& ctx, double median_camera,
+                     const ScaleOptions& opt, ScaleEstimate& est) {
+  const KindsOfHeight k = Kinds(mix, best);
+  if (k.ratio >= opt.min_height_ratio) return;
+  est.rel_sigma = std::max(est.rel_sigma, k.max_rel_sd);
+  est.warnings.push_back("one kind of furniture height only (" + est.modes[0].explanation +
+                         "): the room's height and the cameras chose its class, and the interval is the class's own "
+                         "spread (" + Fmt(100 * k.max_rel_sd, 2) + " %); a second kind of furniture would narrow it");
+  if (!opt.use_room_priors) return;
   const ImplausibleCue bad = FindImplausibleCue(best.u, ctx, median_camera, 3.0);
   if (!bad.cue) return;
   const std::string what = "one kind of furniture height only (" + est.modes[0].meaning + "), and at its scale the " +
@@ -377,8 +373,7 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
   if (partial_floor)
     est.warnings.push_back(CheckCamerasAboveFloor(ctx, opt, median_camera, est.scale, est.modes[0].explanation));
   est.rel_sigma = best.rel_sigma;
-  WidenForOneKindOfHeight(mix, best, opt, est);
-  CheckOneKindAgainstRoom(mix, best, ctx, median_camera, opt, est);
+  OneKindOfHeight(mix, best, ctx, median_camera, opt, est);
   CheckPrecise(est, opt);
   est.lo95 = std::exp(best.u - kZ95 * est.rel_sigma);
   est.hi95 = std::exp(best.u + kZ95 * est.rel_sigma);

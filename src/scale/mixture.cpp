@@ -306,27 +306,35 @@ Refined RefineMode(const Mixture& mix, double u0, double rho) {
   return r;
 }
 
+namespace {
+
+// The heights (at `scale`) of the observations each class is assigned, by class name.
+std::map<std::string, std::vector<double>> HeightsByClass(const Mixture& mix, const std::vector<FurniturePrior>& classes,
+                                                          const std::vector<int>& assignment, double scale) {
+  std::map<std::string, std::vector<double>> heights;
+  for (std::size_t i = 0; i < assignment.size(); ++i)
+    if (assignment[i] >= 0) heights[classes[mix.comps()[assignment[i]].cls].name].push_back(mix.obs()[i].height * scale);
+  return heights;
+}
+
+}  // namespace
+
 std::string Explain(const Mixture& mix, const std::vector<FurniturePrior>& classes, const std::vector<int>& assignment) {
-  std::map<std::string, int> counts;
-  for (int a : assignment)
-    if (a >= 0) ++counts[classes[mix.comps()[a].cls].name];
   std::string s;
-  for (const auto& [name, n] : counts) s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + name;
+  for (const auto& [name, h] : HeightsByClass(mix, classes, assignment, 1.0))
+    s += (s.empty() ? "" : ", ") + std::to_string(h.size()) + " " + name;
   return s.empty() ? "nothing" : s;
 }
 
 std::string Meaning(const Mixture& mix, const std::vector<FurniturePrior>& classes, const std::vector<int>& assignment,
                     double scale) {
-  std::map<std::string, std::vector<double>> heights;
-  for (std::size_t i = 0; i < assignment.size(); ++i)
-    if (assignment[i] >= 0) heights[classes[mix.comps()[assignment[i]].cls].name].push_back(mix.obs()[i].height * scale);
   auto metres = [](double v) {
     char buf[16];
     std::snprintf(buf, sizeof buf, "%.2f", v);
     return std::string(buf);
   };
   std::string s;
-  for (auto& [name, h] : heights) {
+  for (auto& [name, h] : HeightsByClass(mix, classes, assignment, scale)) {
     std::sort(h.begin(), h.end());
     const std::string lo = metres(h.front()), hi = metres(h.back());
     s += std::string(s.empty() ? "the surfaces at " : ", those at ") + (lo == hi ? lo : lo + "-" + hi) + " m" +
