@@ -4,6 +4,9 @@
 # then width, length, ceiling height and floor area from WS/metric/room.json against truth.json:
 # the error of each, the median and p90 over the rooms, and how often the 95 % interval covers the
 # truth. A run refused for its scale (exit 5) is counted as a refusal, not scored.
+# Each room is measured twice: from its photos (the walk, `run`) and from its camera-less laser
+# scan (`scale --cloud scene/scan.ply`, then `measure`): the walks never see the ceiling, the scan
+# does, so the ceiling's height is scored on the scans.
 # Usage: bench/measure_synth.sh [ROOMS=10] [FIRST=1] [OUT=bench/out/measure]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,50 +25,58 @@ for ((s = first; s < first + rooms; s++)); do
   # A resumed run keeps room.json; measuring again makes the figures this build's.
   [ $rc -ne 0 ] || "$bin" measure --workspace "$d/ws" --force --quiet >>"$d/run.log" 2>&1 || rc=$?
   echo $rc >"$d/rc"
+  "$bin" scale --cloud "$d/scene/scan.ply" --workspace "$d/ws_scan" --force --quiet >"$d/scan.log" 2>&1
+  rc=$?
+  [ $rc -ne 0 ] || "$bin" measure --workspace "$d/ws_scan" --force --quiet >>"$d/scan.log" 2>&1 || rc=$?
+  echo $rc >"$d/rc_scan"
   set -e
 done
 python3 - "$out" "$first" "$rooms" <<'PY'
 import json, math, os, statistics, sys
 out, first, rooms = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
-errs = {k: [] for k in ("width", "length", "ceiling_height", "floor_area")}
-covered = total = refused = bounds = bounds_held = 0
-print(f"{'seed':>4} {'rc':>3} {'width':>16} {'length':>16} {'ceiling':>16} {'area':>16}")
-for s in range(first, first + rooms):
-    d = os.path.join(out, f"seed{s}")
-    rc = int(open(os.path.join(d, "rc")).read())
-    t = json.load(open(os.path.join(d, "scene", "truth.json")))["room"]
-    truth = {"width": min(t["width"], t["depth"]), "length": max(t["width"], t["depth"]), "ceiling_height": t["ceiling"]}
-    truth["floor_area"] = truth["width"] * truth["length"]
-    if rc != 0:
-        refused += 1
-        print(f"{s:>4} {rc:>3} (refused)")
-        continue
-    room = json.load(open(os.path.join(d, "ws", "metric", "room.json")))
-    cells = []
-    for k in errs:
-        f = room[k]
-        if f["value"] is None:
-            cells.append("unknown")
-            continue
-        e = 100 * (f["value"] / truth[k] - 1)
-        if f["hi95"] is None:  # a lower bound ("at least"): scored apart, it must not exceed the truth
-            bounds += 1
-            bounds_held += f["lo95"] <= truth[k]
-            cells.append(f">={f['value']:.3f}")
-            continue
-        errs[k].append(abs(e))
-        total += 1
-        covered += f["lo95"] <= truth[k] <= f["hi95"]
-        cells.append(f"{f['value']:.3f} ({e:+.2f}%)")
-    print(f"{s:>4} {rc:>3} " + " ".join(f"{c:>16}" for c in cells))
 def p90(v):
     v = sorted(v)
     return v[min(len(v) - 1, math.ceil(0.9 * len(v)) - 1)]
-for k, v in errs.items():
-    if v:
-        print(f"{k}: {len(v)} rooms measured, |error| median {statistics.median(v):.2f} %, p90 {p90(v):.2f} %, max {max(v):.2f} %")
-print(f"95 % intervals covering the truth: {covered} of {total}" + (f" ({100 * covered / total:.0f} %)" if total else ""))
-print(f"lower bounds (a side not seen): {bounds}, holding (lo95 <= truth): {bounds_held}")
-print(f"refused: {refused} of {rooms}")
+def score(variant, ws_name, rc_name):
+    errs = {k: [] for k in ("width", "length", "ceiling_height", "floor_area")}
+    covered = total = refused = bounds = bounds_held = 0
+    print(f"## {variant}")
+    print(f"{'seed':>4} {'rc':>3} {'width':>16} {'length':>16} {'ceiling':>16} {'area':>16}")
+    for s in range(first, first + rooms):
+        d = os.path.join(out, f"seed{s}")
+        rc = int(open(os.path.join(d, rc_name)).read())
+        t = json.load(open(os.path.join(d, "scene", "truth.json")))["room"]
+        truth = {"width": min(t["width"], t["depth"]), "length": max(t["width"], t["depth"]), "ceiling_height": t["ceiling"]}
+        truth["floor_area"] = truth["width"] * truth["length"]
+        if rc != 0:
+            refused += 1
+            print(f"{s:>4} {rc:>3} (refused)")
+            continue
+        room = json.load(open(os.path.join(d, ws_name, "metric", "room.json")))
+        cells = []
+        for k in errs:
+            f = room[k]
+            if f["value"] is None:
+                cells.append("unknown")
+                continue
+            e = 100 * (f["value"] / truth[k] - 1)
+            if f["hi95"] is None:  # a lower bound ("at least"): scored apart, it must not exceed the truth
+                bounds += 1
+                bounds_held += f["lo95"] <= truth[k]
+                cells.append(f">={f['value']:.3f}")
+                continue
+            errs[k].append(abs(e))
+            total += 1
+            covered += f["lo95"] <= truth[k] <= f["hi95"]
+            cells.append(f"{f['value']:.3f} ({e:+.2f}%)")
+        print(f"{s:>4} {rc:>3} " + " ".join(f"{c:>16}" for c in cells))
+    for k, v in errs.items():
+        if v:
+            print(f"{k}: {len(v)} rooms measured, |error| median {statistics.median(v):.2f} %, p90 {p90(v):.2f} %, max {max(v):.2f} %")
+    print(f"95 % intervals covering the truth: {covered} of {total}" + (f" ({100 * covered / total:.0f} %)" if total else ""))
+    print(f"lower bounds (a side not seen): {bounds}, holding (lo95 <= truth): {bounds_held}")
+    print(f"refused: {refused} of {rooms}")
+score("photos (the walk, run)", "ws", "rc")
+score("camera-less scan (scale --cloud scene/scan.ply, measure)", "ws_scan", "rc_scan")
 PY
 python3 "$(dirname "$0")/doors_score.py" "$out" "$first" "$rooms"

@@ -3,6 +3,7 @@
 // inward-facing points cover at least half as much of the wall as the best level does.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -197,31 +198,113 @@ std::optional<ScenePlane> WallTowards(const std::vector<ScenePoint>& pts, const 
   return w;
 }
 
+// The area of the rectangle at `yaw` holding the middle 98 % of the points' plan positions along
+// both of its axes (the extremes are what openings and wrong depths show beyond the walls).
+double RectangleArea(const std::vector<Eigen::Vector2f>& xy, float yaw) {
+  const float cy = std::cos(yaw), sy = std::sin(yaw);
+  std::vector<float> u(xy.size()), v(xy.size());
+  for (std::size_t i = 0; i < xy.size(); ++i) {
+    u[i] = cy * xy[i].x() + sy * xy[i].y();
+    v[i] = -sy * xy[i].x() + cy * xy[i].y();
+  }
+  auto span = [](std::vector<float>& c) {
+    const auto lo = std::ptrdiff_t(0.01 * double(c.size() - 1)), hi = std::ptrdiff_t(0.99 * double(c.size() - 1));
+    std::nth_element(c.begin(), c.begin() + lo, c.end());
+    const float a = c[std::size_t(lo)];
+    std::nth_element(c.begin(), c.begin() + hi, c.end());
+    return double(c[std::size_t(hi)] - a);
+  };
+  return span(u) * span(v);
+}
+
+// The plan positions (along e1, e2) of the points above the skirting, at most ~50k of them.
+std::vector<Eigen::Vector2f> PlanPositions(const std::vector<ScenePoint>& pts, const WallFrame& f, const Eigen::Vector3f& e1,
+                                           const Eigen::Vector3f& e2) {
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 50000);
+  std::vector<Eigen::Vector2f> xy;
+  for (std::size_t i = 0; i < pts.size(); i += stride)
+    if (f.AboveSkirting(pts[i])) xy.emplace_back(e1.dot(pts[i].X), e2.dot(pts[i].X));
+  return xy;
+}
+
+// The yaw (modulo 90 degrees, half-degree steps) of the smallest rectangle holding the room's
+// points: walls bound what is seen, furniture stands at any angle inside them.
+float MinimumAreaYaw(const std::vector<Eigen::Vector2f>& xy) {
+  float best_yaw = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 180; ++k) {
+    const float yaw = float(k) * 0.5f * float(M_PI) / 180.0f;
+    const double a = RectangleArea(xy, yaw);
+    if (a < best) best = a, best_yaw = yaw;
+  }
+  return best_yaw;
+}
+
+// The difference of two yaws modulo 90 degrees, in radians (0 to 45 degrees).
+float YawDifference(float a, float b) {
+  const float q = float(M_PI) / 2;
+  const float d = std::fmod(std::abs(a - b), q);
+  return std::min(d, q - d);
+}
+
+// The walls at `yaw`, one towards each of the four directions that has one.
+std::vector<ScenePlane> WallsAtYaw(const std::vector<ScenePoint>& pts, const std::vector<Eigen::Vector3f>& centers, float yaw,
+                                   const Eigen::Vector3f& e1, const Eigen::Vector3f& e2, WallFrame& f) {
+  f.a0 = std::cos(yaw) * e1 + std::sin(yaw) * e2;
+  f.a1 = f.up.cross(f.a0);
+  std::vector<ScenePlane> walls;
+  for (const Eigen::Vector3f& d : {f.a0, Eigen::Vector3f(-f.a0), f.a1, Eigen::Vector3f(-f.a1)})
+    if (std::optional<ScenePlane> w = WallTowards(pts, centers, d, f)) walls.push_back(std::move(*w));
+  return walls;
+}
+
+// How many points above the skirting lie on the walls (within 1.5 thr of one, whatever their
+// normals): walls at the room's yaw hold their own points, walls turned from it only cut them.
+std::size_t WallSupport(const std::vector<ScenePoint>& pts, const std::vector<ScenePlane>& walls, const WallFrame& f) {
+  std::size_t n = 0;
+  for (const auto& p : pts) {
+    if (!f.AboveSkirting(p)) continue;
+    for (const auto& w : walls)
+      if (std::abs(w.n.dot(p.X) + w.d) < 1.5f * f.thr) {
+        ++n;
+        break;
+      }
+  }
+  return n;
+}
+
 }  // namespace
 
-// The walls in turn: the yaw first, then one wall towards each of the four directions.
+// The walls in turn: the yaw first, then one wall towards each of the four directions. The yaw
+// is the precise vertical points' normals', refined where their positions pile up sharpest. Where
+// furniture set at an angle holds most of those points (a plain wall's own are few and their
+// normals noise), that yaw is the furniture's; the smallest rectangle holding the room's points
+// (walls bound what is seen) gives a second yaw, and the walls holding more points win. The
+// rectangle alone would turn a corner seen from inside (two walls: an L) to its diagonal.
 std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const std::vector<Eigen::Vector3f>& centers,
                                        const ScenePlane& floor, float thr, float cell, float skirting) {
-  std::vector<ScenePlane> walls;
   const Eigen::Vector3f up = floor.n;
   const Eigen::Vector3f e1 = up.unitOrthogonal(), e2 = up.cross(e1);
   const float sin15 = std::sin(15.0f * float(M_PI) / 180.0f), cos15 = std::cos(15.0f * float(M_PI) / 180.0f);
   const std::optional<float> normals_yaw = NormalsYaw(pts, up, e1, e2, sin15);
-  if (!normals_yaw) return walls;
-  const float yaw = SharpestYaw(pts, up, e1, e2, *normals_yaw, thr, sin15);
+  if (!normals_yaw) return {};
   WallFrame f;
   f.up = up;
-  f.a0 = std::cos(yaw) * e1 + std::sin(yaw) * e2;
-  f.a1 = up.cross(f.a0);
   f.h_lo = -floor.d;
   f.h_hi = Percentile(pts, up, 0.995);
   f.thr = thr;
   f.cell = cell;
   f.skirting = skirting;
   f.cos15 = cos15;
-  for (const Eigen::Vector3f& d : {f.a0, Eigen::Vector3f(-f.a0), f.a1, Eigen::Vector3f(-f.a1)})
-    if (std::optional<ScenePlane> w = WallTowards(pts, centers, d, f)) walls.push_back(std::move(*w));
-  return walls;
+  const float yaw = SharpestYaw(pts, up, e1, e2, *normals_yaw, thr, sin15);
+  std::vector<ScenePlane> walls = WallsAtYaw(pts, centers, yaw, e1, e2, f);
+  const std::vector<Eigen::Vector2f> xy = PlanPositions(pts, f, e1, e2);
+  if (xy.size() < 1000) return walls;
+  const float area_yaw = MinimumAreaYaw(xy);
+  if (YawDifference(yaw, area_yaw) < 3.0f * float(M_PI) / 180.0f) return walls;
+  WallFrame g = f;
+  std::vector<ScenePlane> other = WallsAtYaw(pts, centers, SharpestYaw(pts, up, e1, e2, area_yaw, thr, sin15), e1, e2, g);
+  return WallSupport(pts, other, g) > WallSupport(pts, walls, f) ? other : walls;
 }
 
 }  // namespace metricsfm::dense
