@@ -25,6 +25,9 @@ for ((s = first; s < first + rooms; s++)); do
   # A resumed run keeps room.json; measuring again makes the figures this build's.
   [ $rc -ne 0 ] || "$bin" measure --workspace "$d/ws" --force --quiet >>"$d/run.log" 2>&1 || rc=$?
   echo $rc >"$d/rc"
+  # The metric cameras against the true ones: which true axis each span runs along (and the scale's own error).
+  [ $rc -ne 0 ] || "$bin" evaluate --model "$d/ws/metric" --reference-poses "$d/scene/truth.json" --out "$d/eval" \
+    --quiet >>"$d/run.log" 2>&1
   "$bin" scale --cloud "$d/scene/scan.ply" --workspace "$d/ws_scan" --force --quiet >"$d/scan.log" 2>&1
   rc=$?
   [ $rc -ne 0 ] || "$bin" measure --workspace "$d/ws_scan" --force --quiet >>"$d/scan.log" 2>&1 || rc=$?
@@ -32,11 +35,38 @@ for ((s = first; s < first + rooms; s++)); do
   set -e
 done
 python3 - "$out" "$first" "$rooms" <<'PY'
-import json, math, os, statistics, sys
+import json, math, os, re, statistics, sys
 out, first, rooms = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 def p90(v):
     v = sorted(v)
     return v[min(len(v) - 1, math.ceil(0.9 * len(v)) - 1)]
+def span_axis(room, key, rotation):
+    """The true axis (0: x, the room's width; 1: y, its depth) the span `key` runs across, from its walls' normals."""
+    m = re.search(r"segments (\d+) and (\d+)", room[key]["basis"])
+    if not m:
+        return None
+    wall = next((w for w in room["walls"] if w["segment"] == int(m.group(1))), None)
+    if wall is None:
+        return None
+    n = [sum(rotation[i][j] * (wall["normal"] + [0.0])[j] for j in range(3)) for i in range(2)]
+    return 0 if abs(n[0]) > abs(n[1]) else 1
+def span_truths(room, t, eval_path):
+    """The true extent along each span's own axis. Sorting the truth's two sides against the measured ones would
+    pair a measured span with the other side of a near-square room whenever one side is only a lower bound."""
+    if not eval_path or not os.path.exists(eval_path):
+        return {}
+    sim = json.load(open(eval_path))["similarity_model_to_reference"]
+    scale = math.sqrt(sum(sim[i][0] ** 2 for i in range(3)))
+    rotation = [[sim[i][j] / scale for j in range(3)] for i in range(3)]
+    axes = {k: span_axis(room, k, rotation) for k in ("width", "length")}
+    if axes["width"] is None and axes["length"] is not None:
+        axes["width"] = 1 - axes["length"]
+    if axes["length"] is None and axes["width"] is not None:
+        axes["length"] = 1 - axes["width"]
+    if None in axes.values() or axes["width"] == axes["length"]:
+        return {}
+    sides = (t["width"], t["depth"])
+    return {k: sides[a] for k, a in axes.items()}
 def score(variant, ws_name, rc_name):
     errs = {k: [] for k in ("width", "length", "ceiling_height", "floor_area")}
     covered = total = refused = bounds = bounds_held = 0
@@ -53,6 +83,7 @@ def score(variant, ws_name, rc_name):
             print(f"{s:>4} {rc:>3} (refused)")
             continue
         room = json.load(open(os.path.join(d, ws_name, "metric", "room.json")))
+        truth.update(span_truths(room, t, os.path.join(d, "eval", "eval.json") if ws_name == "ws" else None))
         cells = []
         for k in errs:
             f = room[k]
