@@ -1,6 +1,8 @@
 // The Manhattan walls of the scene planes: vertical, at the yaw where the precise vertical
-// points pile up sharpest, each at the outermost level beyond the cameras whose precise
-// inward-facing points cover at least half as much of the wall as the best level does.
+// points pile up sharpest (or at the yaw of the smallest rectangle holding the room's points,
+// where walls placed there hold more points), each at the outermost level beyond the cameras
+// whose precise inward-facing points cover at least half as much of the wall as the best level
+// does.
 #include <algorithm>
 #include <cmath>
 #include <limits>

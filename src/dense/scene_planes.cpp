@@ -11,7 +11,8 @@
 // plane_manhattan_walls (default) only the horizontal ones are kept (floor, table tops: their
 // texture makes them exact) and the walls come from a Manhattan layout instead (ManhattanWalls
 // in manhattan_walls.cpp): vertical, at the yaw where the precise vertical points pile up
-// sharpest, each at the outermost level beyond the cameras whose precise inward-facing points
+// sharpest (unless furniture set at an angle owns those: then the smallest rectangle's), each
+// at the outermost level beyond the cameras whose precise inward-facing points
 // cover at least half as much of the wall as the best level does. RANSAC's own walls were a
 // degree off, pulled by the furniture that stands against them and by the walls' noisy depths.
 #include <algorithm>
