@@ -31,8 +31,6 @@ TEXTURES = {
     "ceiling": "pigment { rgb <0.92,0.92,0.90> } finish { diffuse 0.8 }",
     "desk": "pigment { wood turbulence 0.1 color_map { [0 rgb <0.62,0.44,0.26>] [1 rgb <0.40,0.26,0.14>] }"
             " scale 0.03 rotate <90,0,0> } finish { diffuse 0.7 specular 0.2 }",
-    "table": "pigment { wood turbulence 0.1 color_map { [0 rgb <0.62,0.44,0.26>] [1 rgb <0.40,0.26,0.14>] }"
-             " scale 0.03 rotate <90,0,0> } finish { diffuse 0.7 specular 0.2 }",
     "sofa": "pigment { bozo turbulence 0.5 color_map { [0 rgb <0.25,0.32,0.55>] [1 rgb <0.12,0.16,0.32>] }"
             " scale 0.015 } finish { diffuse 0.8 }",
     "chair": "pigment { crackle color_map { [0 rgb <0.15,0.15,0.15>] [1 rgb <0.55,0.12,0.10>] } scale 0.02 }"
@@ -52,10 +50,15 @@ TEXTURES = {
 }
 
 
+TEXTURES["table"] = TEXTURES["desk"]
+
+
 def texture_for(cls):
-    for key in ("desk", "table", "sofa", "chair", "cabinet", "shelf", "picture", "door", "window", "bed"):
+    for key in ("desk", "table", "sofa", "chair", "cabinet", "shelf", "picture", "door", "window"):
         if key in cls:
-            return TEXTURES.get(key, TEXTURES["cabinet"])
+            return TEXTURES[key]
+    if "bed" in cls:
+        return TEXTURES["cabinet"]
     return TEXTURES["clutter"]
 
 
@@ -93,7 +96,7 @@ def scene_pov(truth):
         out.append("box { %s, %s texture { %s } }\n" % (vec(lo), vec(hi), TEXTURES["wall"]))
     for obj in truth["objects"]:
         cls = obj["class"]
-        for i, part in enumerate(obj["parts"]):
+        for part in obj["parts"]:
             tex = texture_for(cls)
             if cls == "windowsill" and part["half_size"][1] <= 0.006:  # the pane: what the window shows
                 tex = TEXTURES["window"]

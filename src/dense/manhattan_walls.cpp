@@ -22,7 +22,7 @@ namespace {
 // The frame the Manhattan walls are placed in: up, the two wall axes, the room's height range
 // (floor to the 99.5 % height) and the lengths that scale with the scene.
 struct WallFrame {
-  Eigen::Vector3f up, a0, a1;
+  Eigen::Vector3f up = Eigen::Vector3f::Zero(), a0 = Eigen::Vector3f::Zero(), a1 = Eigen::Vector3f::Zero();
   float h_lo = 0, h_hi = 0;
   float thr = 0, cell = 0, skirting = 0;
   float cos15 = 0;
@@ -251,7 +251,7 @@ float YawDifference(float a, float b) {
 
 // The walls at `yaw`, one towards each of the four directions that has one.
 std::vector<ScenePlane> WallsAtYaw(const std::vector<ScenePoint>& pts, const std::vector<Eigen::Vector3f>& centers, float yaw,
-                                   const Eigen::Vector3f& e1, const Eigen::Vector3f& e2, WallFrame& f) {
+                                   const Eigen::Vector3f& e1, const Eigen::Vector3f& e2, WallFrame f) {
   f.a0 = std::cos(yaw) * e1 + std::sin(yaw) * e2;
   f.a1 = f.up.cross(f.a0);
   std::vector<ScenePlane> walls;
@@ -304,9 +304,8 @@ std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const
   if (xy.size() < 1000) return walls;
   const float area_yaw = MinimumAreaYaw(xy);
   if (YawDifference(yaw, area_yaw) < 3.0f * float(M_PI) / 180.0f) return walls;
-  WallFrame g = f;
-  std::vector<ScenePlane> other = WallsAtYaw(pts, centers, SharpestYaw(pts, up, e1, e2, area_yaw, thr, sin15), e1, e2, g);
-  return WallSupport(pts, other, g) > WallSupport(pts, walls, f) ? other : walls;
+  std::vector<ScenePlane> other = WallsAtYaw(pts, centers, SharpestYaw(pts, up, e1, e2, area_yaw, thr, sin15), e1, e2, f);
+  return WallSupport(pts, other, f) > WallSupport(pts, walls, f) ? other : walls;
 }
 
 }  // namespace metricsfm::dense
