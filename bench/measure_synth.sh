@@ -7,18 +7,22 @@
 # Each room is measured twice: from its photos (the walk, `run`) and from its camera-less laser
 # scan (`scale --cloud scene/scan.ply`, then `measure`): the walks never see the ceiling, the scan
 # does, so the ceiling's height is scored on the scans.
-# Usage: bench/measure_synth.sh [ROOMS=10] [FIRST=1] [OUT=bench/out/measure]
+# SHAPE l makes every room an L (`synth --room-shape l`: a full-height block in one corner); the
+# outline is then scored too: its number of sides against the truth's, and each side's length
+# (both sorted) against the true side's.
+# Usage: bench/measure_synth.sh [ROOMS=10] [FIRST=1] [OUT=bench/out/measure] [SHAPE=rectangle]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rooms=${1:-10}
 first=${2:-1}
 out=${3:-bench/out/measure}
+shape=${4:-rectangle}
 bin=${METRICSFM_BIN:-build/metricsfm}  # another build: METRICSFM_BIN=path
 [ -x "$bin" ] || { echo "$bin is not built (tools/setup.sh)" >&2; exit 6; }
 mkdir -p "$out"
 for ((s = first; s < first + rooms; s++)); do
   d="$out/seed$s"
-  [ -f "$d/scene/truth.json" ] || "$bin" synth --out "$d/scene" --seed "$s" --preset demo --quiet
+  [ -f "$d/scene/truth.json" ] || "$bin" synth --out "$d/scene" --seed "$s" --preset demo --room-shape "$shape" --quiet
   set +e
   "$bin" run --images "$d/scene/images" --workspace "$d/ws" --quiet >"$d/run.log" 2>&1
   rc=$?
@@ -67,17 +71,29 @@ def span_truths(room, t, eval_path):
         return {}
     sides = (t["width"], t["depth"])
     return {k: sides[a] for k, a in axes.items()}
+def outline_sides(room, t):
+    """Sides of the measured outline against the true one's: (true count, measured count, |error| % of each side,
+    both sorted by length, when the counts agree and every side has its wall)."""
+    if "outline" not in t or not room.get("outline"):
+        return None
+    def lengths(poly):
+        return sorted(math.dist(poly[k], poly[(k + 1) % len(poly)]) for k in range(len(poly)))
+    true, meas = lengths(t["outline"]), lengths(room["outline"])
+    if len(true) != len(meas) or not room.get("outline_complete"):
+        return len(true), len(meas), []
+    return len(true), len(meas), [abs(100 * (m / s - 1)) for m, s in zip(meas, true)]
 def score(variant, ws_name, rc_name):
     errs = {k: [] for k in ("width", "length", "ceiling_height", "floor_area")}
-    covered = total = refused = bounds = bounds_held = 0
+    covered = total = refused = bounds = bounds_held = outlines = outlines_right = 0
+    side_err_all = []
     print(f"## {variant}")
-    print(f"{'seed':>4} {'rc':>3} {'width':>16} {'length':>16} {'ceiling':>16} {'area':>16}")
+    print(f"{'seed':>4} {'rc':>3} {'width':>16} {'length':>16} {'ceiling':>16} {'area':>16} {'outline':>16}")
     for s in range(first, first + rooms):
         d = os.path.join(out, f"seed{s}")
         rc = int(open(os.path.join(d, rc_name)).read())
         t = json.load(open(os.path.join(d, "scene", "truth.json")))["room"]
         truth = {"width": min(t["width"], t["depth"]), "length": max(t["width"], t["depth"]), "ceiling_height": t["ceiling"]}
-        truth["floor_area"] = truth["width"] * truth["length"]
+        truth["floor_area"] = t.get("floor_area", truth["width"] * truth["length"])
         if rc != 0:
             refused += 1
             print(f"{s:>4} {rc:>3} (refused)")
@@ -100,6 +116,14 @@ def score(variant, ws_name, rc_name):
             total += 1
             covered += f["lo95"] <= truth[k] <= f["hi95"]
             cells.append(f"{f['value']:.3f} ({e:+.2f}%)")
+        sides = outline_sides(room, t)
+        if sides:
+            n_true, n_meas, side_errs = sides
+            outlines += 1
+            outlines_right += n_true == n_meas
+            if side_errs:
+                side_err_all.extend(side_errs)
+            cells.append(f"{n_meas}/{n_true} sides" + (f" {statistics.median(side_errs):.2f}%" if side_errs else ""))
         print(f"{s:>4} {rc:>3} " + " ".join(f"{c:>16}" for c in cells))
     for k, v in errs.items():
         if v:
@@ -107,6 +131,10 @@ def score(variant, ws_name, rc_name):
     print(f"95 % intervals covering the truth: {covered} of {total}" + (f" ({100 * covered / total:.0f} %)" if total else ""))
     print(f"lower bounds (a side not seen): {bounds}, holding (lo95 <= truth): {bounds_held}")
     print(f"refused: {refused} of {rooms}")
+    if outlines:
+        print(f"outlines with the true number of sides: {outlines_right} of {outlines}"
+              + (f"; their sides' |error| median {statistics.median(side_err_all):.2f} %, p90 {p90(side_err_all):.2f} %"
+                 if side_err_all else ""))
 score("photos (the walk, run)", "ws", "rc")
 score("camera-less scan (scale --cloud scene/scan.ply, measure)", "ws_scan", "rc_scan")
 PY

@@ -20,6 +20,9 @@ struct MeasureOptions {
   double min_wall_top_m = 1.2;      // a vertical segment whose top (95th percentile) is lower is furniture
   double min_wall_height_m = 0.5;   // ... as is one spanning less height
   double min_wall_length_m = 1.0;   // ... or one shorter along the floor (a shelf, a cabinet side)
+  // A wall closing off a corner of the bounding rectangle (an L-shaped room's inner walls) may be
+  // shorter: the segmentation loses up to 0.2 m at each end of a wall, where it meets another.
+  double min_corner_wall_length_m = 0.5;
   double manhattan_tolerance_deg = 10.0;  // walls within this of the room's two axes bound it
   double full_view_fraction = 0.8;  // a wall seen over this share of its side is "seen"; less: extrapolated
   double floor_support_m = 0.3;     // a bounding wall needs floor points within this of it (not a wall seen
@@ -60,6 +63,8 @@ struct WallMeasure {
   double seen_fraction = 0;
   double rms = 0;                   // the points' distance from the plane
   bool seen = false;                // seen over full_view_fraction of its side
+  Eigen::Vector2d from = Eigen::Vector2d::Zero(), to = Eigen::Vector2d::Zero();  // its side of the outline,
+                                    // counter-clockwise; both zero when the outline is unknown
 };
 
 // A door in a bounding wall. Its width is the stretch off the wall's plane, frame included; its
@@ -74,10 +79,11 @@ struct DoorMeasure {
 struct RoomMeasurements {
   Measurement width, length;        // shorter and longer principal span
   Measurement ceiling_height, floor_area;
-  std::vector<WallMeasure> walls;   // the bounding walls found, in outline order
+  std::vector<WallMeasure> walls;   // the bounding walls found, in outline order (more than four where
+                                    // walls close off a corner of the bounding rectangle: an L-shaped room)
   std::vector<DoorMeasure> doors;   // in the bounding walls, by wall then along it
   std::vector<Eigen::Vector2d> outline;  // floor polygon, counter-clockwise, metric frame (metres)
-  bool outline_complete = false;    // all four sides from walls (else the part seen)
+  bool outline_complete = false;    // every side from a wall (else the part seen)
   double axis_deg = 0;              // the room's first axis, degrees from the model's x axis
   std::vector<std::string> warnings;
 };

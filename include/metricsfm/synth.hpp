@@ -73,6 +73,12 @@ enum class RoomKind { kMixed, kOffice, kMeeting, kKitchenDiner, kLiving, kBedroo
 const char* RoomKindName(RoomKind k);        // "mixed", "office", "meeting", "kitchen_diner", ...
 RoomKind ParseRoomKind(const std::string& name);  // kUsage naming --room-kind for an unknown name
 
+// The floor's shape: the rectangle, or an L (a full-height block in one corner, the room's own
+// walls round it: a chimney breast, a bathroom built into a bedroom's corner).
+enum class RoomShape { kRectangle, kL };
+const char* RoomShapeName(RoomShape s);          // "rectangle", "l"
+RoomShape ParseRoomShape(const std::string& name);  // kUsage naming --room-shape for an unknown name
+
 struct SynthConfig {
   std::uint64_t seed = 1;
   // Room size ranges (metres); drawn uniformly.
@@ -80,6 +86,7 @@ struct SynthConfig {
   double min_ceiling = 2.4, max_ceiling = 3.5;
   int furniture_groups = 0;  // desk or table sets, sofas, ...; 0 = chosen from the floor area
   RoomKind room_kind = RoomKind::kMixed;
+  RoomShape room_shape = RoomShape::kRectangle;
   bool distractors = true;   // shelves, cabinets, clutter, windowsills
   FurnitureHeights heights;
 
@@ -146,6 +153,8 @@ struct SynthScene {
   double width = 0, depth = 0, ceiling = 0;  // room spans [0, width] x [0, depth] x [0, ceiling]
   std::vector<Material> materials;
   int floor_material = 0, wall_material[4] = {0, 0, 0, 0}, ceiling_material = 0;
+  std::vector<Eigen::Vector2d> outline;  // the floor polygon, counter-clockwise (the rectangle, or an L)
+  int corner_block = -1;                 // the box that makes the room an L (a part of the room: no object), or -1
   std::vector<Box> boxes;
   std::vector<SceneObject> objects;
   Camera camera;

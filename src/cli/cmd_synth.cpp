@@ -10,7 +10,7 @@ namespace metricsfm::cli {
 void AddSynth(CLI::App& app, GlobalOptions& g) {
   auto* cmd = app.add_subcommand("synth", "Generate a synthetic furnished room with exact ground truth (docs/synth.md)");
   struct Options {
-    std::string out, preset = "default", path, room_kind;
+    std::string out, preset = "default", path, room_kind, room_shape;
     std::uint64_t seed = 1;
     int images = 0, width = 0, height = 0, blur = 0, supersample = 0, jpeg = -1;
     double fov = 0, k1 = 0, noise = -1, spacing = 0, room_min = 0, room_max = 0;
@@ -35,6 +35,7 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
   cmd->add_option("--room-max", o->room_max, "Largest room width/depth, metres")->check(CLI::Range(2.0, 30.0));
   cmd->add_option("--room-kind", o->room_kind,
                   "Furnishing: mixed, office, meeting, kitchen_diner, living, bedroom, sparse, cluttered, nonstandard");
+  cmd->add_option("--room-shape", o->room_shape, "Floor shape: rectangle or l (a full-height block in one corner)");
   cmd->add_flag("--exact-heights", o->exact, "Every furniture class exactly at its mean height");
   cmd->add_flag("--no-distractors", o->no_distractors, "No shelves, cabinets, clutter or windows");
   cmd->callback([o, images, &g] {
@@ -56,6 +57,7 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
     if (o->room_min) c.min_width = o->room_min;
     if (o->room_max) c.max_width = o->room_max;
     if (!o->room_kind.empty()) c.room_kind = ParseRoomKind(o->room_kind);
+    if (!o->room_shape.empty()) c.room_shape = ParseRoomShape(o->room_shape);
     // One end of the range given: the other follows it; both given: they must be in order (Check).
     if (o->room_min && !o->room_max && c.min_width > c.max_width) c.max_width = c.min_width;
     if (o->room_max && !o->room_min && c.min_width > c.max_width) c.min_width = c.max_width;

@@ -51,6 +51,20 @@ void AddSpan(FloorPlan& plan, const std::vector<Eigen::Vector2d>& outline, const
   Extend(plan, d.line_b - 0.3 * normal);
 }
 
+// The centroid of a polygon's area (the corners' mean when it has none).
+Eigen::Vector2d AreaCentroid(const std::vector<Eigen::Vector2d>& poly) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero(), mean = Eigen::Vector2d::Zero();
+  double twice = 0;
+  for (std::size_t k = 0; k < poly.size(); ++k) {
+    const Eigen::Vector2d &p = poly[k], &q = poly[(k + 1) % poly.size()];
+    const double cross = p.x() * q.y() - q.x() * p.y();
+    twice += cross;
+    sum += cross * (p + q);
+    mean += p / static_cast<double>(poly.size());
+  }
+  return std::abs(twice) > 1e-9 ? Eigen::Vector2d(sum / (3 * twice)) : mean;
+}
+
 }  // namespace
 
 namespace floorplan {
@@ -159,15 +173,15 @@ FloorPlan BuildFloorPlan(const RoomMeasurements& room) {
   const bool u_long = u_hi - u_lo >= v_hi - v_lo;
   AddSpan(plan, room.outline, u, v, u_long ? room.length : room.width);
   AddSpan(plan, room.outline, v, -u, u_long ? room.width : room.length);
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  for (const auto& p : room.outline) centre += p;
-  centre /= static_cast<double>(n);
+  // The labels at the floor's centroid (inside an L, where the corners' mean may not be), one
+  // above another on the page (its y is the model's y).
+  const Eigen::Vector2d centre = AreaCentroid(room.outline), line(0, 0.3);
   if (room.floor_area.known())
     plan.texts.push_back({centre, 0.16, 0, "floor " + PlanLabel(room.floor_area, "m2")});
   if (room.ceiling_height.known())
-    plan.texts.push_back({centre - 0.3 * v, 0.12, 0, "ceiling " + PlanLabel(room.ceiling_height)});
+    plan.texts.push_back({centre - line, 0.12, 0, "ceiling " + PlanLabel(room.ceiling_height)});
   if (!room.outline_complete)
-    plan.texts.push_back({centre + 0.3 * v, 0.12, 0, "part seen: the room goes on past the dotted sides"});
+    plan.texts.push_back({centre + line, 0.12, 0, "part seen: the room goes on past the dotted sides"});
   return plan;
 }
 

@@ -20,6 +20,7 @@ constexpr double kRow = 0.20;     // m of height per cell: enough points per cel
 constexpr double kBand0 = 0.15;   // the door's evidence is read from here (above skirting clutter) ...
 constexpr double kReach = 0.6;    // points up to this far from the plane (either side) are read
 constexpr int kMinPoints = 3;     // a cell with fewer is empty
+constexpr double kSideMargin = 0.1;  // m past the ends of the wall's side of the outline still read
 
 enum class Cell { kEmpty, kPlane, kOff, kHidden };
 
@@ -37,6 +38,12 @@ struct WallGrid {
 
 std::vector<WallPoint> PointsNear(const RoomInputs& in, const WallMeasure& w) {
   const Eigen::Vector2d u(-w.normal.y(), w.normal.x());
+  // Along its side of the outline only: an inner wall's plane runs on through the room past its end.
+  double t_lo = -INFINITY, t_hi = INFINITY;
+  if (w.from != w.to) {
+    t_lo = std::min(u.dot(w.from), u.dot(w.to)) - kSideMargin;
+    t_hi = std::max(u.dot(w.from), u.dot(w.to)) + kSideMargin;
+  }
   std::vector<WallPoint> out;
   for (std::size_t i = 0; i < in.points.size(); ++i) {
     const int l = in.labels[i];
@@ -45,7 +52,8 @@ std::vector<WallPoint> PointsNear(const RoomInputs& in, const WallMeasure& w) {
       continue;
     const Eigen::Vector2d xy = in.points[i].head<2>().cast<double>();
     const double d = w.normal.dot(xy) - w.offset;
-    if (std::abs(d) <= kReach && in.points[i].z() > 0.02) out.push_back({u.dot(xy), in.points[i].z(), d});
+    const double t = u.dot(xy);
+    if (std::abs(d) <= kReach && in.points[i].z() > 0.02 && t >= t_lo && t <= t_hi) out.push_back({t, in.points[i].z(), d});
   }
   return out;
 }

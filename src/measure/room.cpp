@@ -12,6 +12,7 @@
 
 #include "doors.hpp"
 #include "measure_internal.hpp"
+#include "outline.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/geometry/plane_analysis.hpp"
 #include "metricsfm/measure.hpp"
@@ -24,6 +25,7 @@ using measure_internal::kZ95;
 using measure_internal::Quantile;
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kAboveSkirting = 0.3;  // m: vertical points lower may be skirting, sockets, furniture feet
 
 struct WallFit {
   int segment = -1;
@@ -40,7 +42,7 @@ double Extreme(std::vector<double> v, bool largest) {
   return *nth;
 }
 
-std::optional<WallFit> FitWall(const std::vector<Eigen::Vector3d>& pts, int id, const MeasureOptions& o) {
+std::optional<WallFit> FitWall(const std::vector<Eigen::Vector3d>& pts, int id, const MeasureOptions& o, double min_length) {
   if (pts.size() < 20) return std::nullopt;
   std::vector<double> z;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -69,7 +71,7 @@ std::optional<WallFit> FitWall(const std::vector<Eigen::Vector3d>& pts, int id, 
   w.rms = std::sqrt(ss / static_cast<double>(pts.size()));
   w.t_lo = Quantile(along, 0.02);
   w.t_hi = Quantile(along, 0.98);
-  if (w.t_hi - w.t_lo < o.min_wall_length_m) return std::nullopt;
+  if (w.t_hi - w.t_lo < min_length) return std::nullopt;
   w.weight = (w.t_hi - w.t_lo) * static_cast<double>(pts.size());
   return w;
 }
@@ -188,17 +190,28 @@ Measurement CeilingHeight(const std::vector<double>& ceiling_z, const std::vecto
   return m;
 }
 
-Measurement FloorArea(const Span& a, const Span& b, const std::vector<Eigen::Vector2d>& floor_xy, double rel_sigma) {
+// The area within the outline when walls bound every side. Each side's wall moves the area by its
+// length times the wall's own spread; a span whose floor overshoots its walls by that over the other span.
+Measurement FloorArea(const RoomMeasurements& r, const Span& a, const Span& b, const std::vector<Eigen::Vector2d>& floor_xy,
+                      double rel_sigma) {
   Measurement m;
-  if (a.low && a.high && b.low && b.high) {
+  if (r.outline_complete) {
+    double twice = 0, var = 0;
+    for (std::size_t k = 0; k < r.outline.size(); ++k) {
+      const Eigen::Vector2d& p = r.outline[k];
+      const Eigen::Vector2d& q = r.outline[(k + 1) % r.outline.size()];
+      twice += p.x() * q.y() - q.x() * p.y();
+    }
+    for (const auto& w : r.walls) var += std::pow(w.length * w.rms, 2);
     const double la = a.hi - a.lo, lb = b.hi - b.lo;
-    m.value = la * lb;
-    const double ea2 = std::pow(a.low->rms, 2) + std::pow(a.high->rms, 2) + a.overshoot * a.overshoot;
-    const double eb2 = std::pow(b.low->rms, 2) + std::pow(b.high->rms, 2) + b.overshoot * b.overshoot;
-    const double rel = std::sqrt(std::pow(2 * rel_sigma, 2) + ea2 / (la * la) + eb2 / (lb * lb));
+    var += std::pow(lb * a.overshoot, 2) + std::pow(la * b.overshoot, 2);
+    m.value = std::abs(twice) / 2;
+    const double rel = std::sqrt(std::pow(2 * rel_sigma, 2) + var / (m.value * m.value));
     m.lo95 = m.value * (1 - kZ95 * rel);
     m.hi95 = m.value * (1 + kZ95 * rel);
-    m.basis = "the rectangle of the four bounding walls";
+    m.basis = r.outline.size() == 4 ? "the rectangle of the four bounding walls"
+                                    : "the outline of its " + std::to_string(r.outline.size()) +
+                                          " walls (corners of the bounding rectangle closed off by walls)";
   } else if (floor_xy.size() >= 20) {
     m.value = geometry::ConvexHullArea(floor_xy);
     m.lo95 = m.value * (1 - kZ95 * 2 * rel_sigma);
@@ -209,13 +222,66 @@ Measurement FloorArea(const Span& a, const Span& b, const std::vector<Eigen::Vec
   return m;
 }
 
-// The outline's corners and the walls along its sides, counter-clockwise.
-void Outline(const Span& sa, const Span& sb, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const MeasureOptions& o,
+// A side's wall: its inward normal and offset, the side's length, and how much of it the wall shows.
+WallMeasure SideWall(const WallFit& fit, const Eigen::Vector2d& inward, double offset, double side, const MeasureOptions& o) {
+  WallMeasure w;
+  w.segment = fit.segment;
+  w.normal = inward;
+  w.offset = offset;
+  w.seen_length = fit.t_hi - fit.t_lo;
+  w.length = side > 0 ? side : w.seen_length;
+  w.seen_fraction = std::min(1.0, w.seen_length / w.length);
+  w.rms = fit.rms;
+  w.seen = w.seen_fraction >= o.full_view_fraction;
+  return w;
+}
+
+// The outline inputs in the room's (u, v) frame: the bounding rectangle, the walls along the axes
+// with their extents, and the points that show where the room is.
+measure_internal::OutlineInputs OutlineFrame(const Span& sa, const Span& sb, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                             const std::vector<WallFit>& walls, const std::vector<Eigen::Vector2d>& evidence,
+                                             const std::vector<Eigen::Vector2d>& vertical, const MeasureOptions& o) {
+  measure_internal::OutlineInputs in;
+  in.lo[0] = sa.lo, in.hi[0] = sa.hi, in.lo[1] = sb.lo, in.hi[1] = sb.hi;
+  const double cos_tol = std::cos(o.manhattan_tolerance_deg * kPi / 180);
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const WallFit& w = walls[k];
+    const int axis = std::abs(w.normal.dot(a)) >= cos_tol ? 0 : std::abs(w.normal.dot(b)) >= cos_tol ? 1 : -1;
+    if (axis < 0) continue;
+    const Eigen::Vector2d& across = axis == 0 ? a : b;
+    const Eigen::Vector2d& along = axis == 0 ? b : a;
+    const double e0 = along.dot(w.centre + w.t_lo * w.tangent), e1 = along.dot(w.centre + w.t_hi * w.tangent);
+    in.walls.push_back({axis, across.dot(w.centre), std::min(e0, e1), std::max(e0, e1), static_cast<int>(k)});
+    const Span& s = axis == 0 ? sa : sb;
+    if (s.low && s.low->segment == w.segment) in.bound[axis][0] = static_cast<int>(k);
+    if (s.high && s.high->segment == w.segment) in.bound[axis][1] = static_cast<int>(k);
+  }
+  for (const auto& p : evidence) in.evidence.emplace_back(a.dot(p), b.dot(p));
+  for (const auto& p : vertical) in.vertical.emplace_back(a.dot(p), b.dot(p));
+  return in;
+}
+
+// The outline's corners and the walls along its sides, counter-clockwise. With both spans known
+// the outline is the bounding rectangle less the corners that walls close off.
+void Outline(const Span& sa, const Span& sb, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const std::vector<WallFit>& walls,
+             const std::vector<Eigen::Vector2d>& evidence, const std::vector<Eigen::Vector2d>& vertical, const MeasureOptions& o,
              RoomMeasurements& r) {
   if (sa.known && sb.known) {
-    auto corner = [&](double ua, double ub) { return Eigen::Vector2d(ua * a + ub * b); };
-    r.outline = {corner(sa.lo, sb.lo), corner(sa.hi, sb.lo), corner(sa.hi, sb.hi), corner(sa.lo, sb.hi)};
-    r.outline_complete = sa.low && sa.high && sb.low && sb.high;
+    const auto sides = measure_internal::RectilinearOutline(OutlineFrame(sa, sb, a, b, walls, evidence, vertical, o));
+    r.outline_complete = true;
+    for (const auto& s : sides) {
+      const Eigen::Vector2d from = s.from.x() * a + s.from.y() * b, to = s.to.x() * a + s.to.y() * b;
+      const Eigen::Vector2d d = (s.to - s.from).normalized();
+      const Eigen::Vector2d inward = -d.y() * a + d.x() * b;  // left of the counter-clockwise side
+      r.outline.push_back(from);
+      r.outline_complete = r.outline_complete && s.wall >= 0;
+      if (s.wall < 0) continue;
+      WallMeasure w = SideWall(walls[static_cast<std::size_t>(s.wall)], inward, inward.dot(from), (to - from).norm(), o);
+      w.from = from;
+      w.to = to;
+      r.walls.push_back(w);
+    }
+    return;
   }
   // A side's length is the other axis's span; unknown, the wall counts as seen over what it shows.
   const double side_a = sb.known ? sb.hi - sb.lo : 0, side_b = sa.known ? sa.hi - sa.lo : 0;
@@ -225,19 +291,8 @@ void Outline(const Span& sa, const Span& sb, const Eigen::Vector2d& a, const Eig
     double offset, side;
   } sides[] = {{sb.low, b, sb.lo, side_b}, {sa.high, -a, -sa.hi, side_a}, {sb.high, -b, -sb.hi, side_b},
                {sa.low, a, sa.lo, side_a}};
-  for (const auto& s : sides) {
-    if (!s.fit) continue;
-    WallMeasure w;
-    w.segment = s.fit->segment;
-    w.normal = s.inward;
-    w.offset = s.offset;
-    w.seen_length = s.fit->t_hi - s.fit->t_lo;
-    w.length = s.side > 0 ? s.side : w.seen_length;
-    w.seen_fraction = std::min(1.0, w.seen_length / w.length);
-    w.rms = s.fit->rms;
-    w.seen = w.seen_fraction >= o.full_view_fraction;
-    r.walls.push_back(w);
-  }
+  for (const auto& s : sides)
+    if (s.fit) r.walls.push_back(SideWall(*s.fit, s.inward, s.offset, s.side, o));
 }
 
 // "seen over 92 % and 85 % of their length", or which corner is extrapolated.
@@ -260,7 +315,7 @@ RoomMeasurements MeasureRoom(const RoomInputs& in, const MeasureOptions& o) {
   if (in.labels.size() != in.points.size())
     ThrowBadInput("room inputs", "", std::to_string(in.labels.size()) + " labels for " + std::to_string(in.points.size()) + " points");
   std::vector<std::vector<Eigen::Vector3d>> by_segment(in.segments.size());
-  std::vector<Eigen::Vector2d> floor_xy, content_xy;
+  std::vector<Eigen::Vector2d> floor_xy, content_xy, ceiling_xy, vertical_xy;
   std::vector<double> floor_z, ceiling_z;
   for (std::size_t i = 0; i < in.points.size(); ++i) {
     const int l = in.labels[i];
@@ -272,16 +327,24 @@ RoomMeasurements MeasureRoom(const RoomInputs& in, const MeasureOptions& o) {
       floor_z.push_back(p.z());
     } else if (seg.is_ceiling) {
       ceiling_z.push_back(p.z());
+      ceiling_xy.push_back(p.head<2>());
     } else if (seg.kind == SegmentClass::kVertical) {
       by_segment[static_cast<std::size_t>(l)].push_back(p);
+      if (p.z() > kAboveSkirting) vertical_xy.push_back(p.head<2>());
     } else {
       content_xy.push_back(p.head<2>());
     }
   }
-  std::vector<WallFit> walls;
+  // Walls bound the room; shorter ones may still close off a corner of it (outline.cpp).
+  std::vector<WallFit> walls, short_walls;
   for (std::size_t s = 0; s < by_segment.size(); ++s) {
-    if (auto w = FitWall(by_segment[s], static_cast<int>(s), o)) walls.push_back(*w);
-    else for (const auto& p : by_segment[s]) content_xy.push_back(p.head<2>());  // furniture
+    auto w = FitWall(by_segment[s], static_cast<int>(s), o, o.min_corner_wall_length_m);
+    if (w && w->t_hi - w->t_lo >= o.min_wall_length_m) {
+      walls.push_back(*w);
+      continue;
+    }
+    if (w) short_walls.push_back(*w);
+    for (const auto& p : by_segment[s]) content_xy.push_back(p.head<2>());  // furniture, as far as the spans go
   }
   content_xy.insert(content_xy.end(), floor_xy.begin(), floor_xy.end());
 
@@ -301,14 +364,18 @@ RoomMeasurements MeasureRoom(const RoomInputs& in, const MeasureOptions& o) {
   const Span sa = FindSpan(a, walls, floor_a, content_a, o), sb = FindSpan(b, walls, floor_b, content_b, o);
   Measurement ma = SpanMeasurement(sa, in.scale_rel_sigma, "first axis");
   Measurement mb = SpanMeasurement(sb, in.scale_rel_sigma, "second axis");
-  Outline(sa, sb, a, b, o, r);
+  std::vector<Eigen::Vector2d> evidence = content_xy;  // where the room is: all but the walls
+  evidence.insert(evidence.end(), ceiling_xy.begin(), ceiling_xy.end());
+  std::vector<WallFit> outline_walls = walls;
+  outline_walls.insert(outline_walls.end(), short_walls.begin(), short_walls.end());
+  Outline(sa, sb, a, b, outline_walls, evidence, vertical_xy, o, r);
   AddWallViews(r, sa, ma);
   AddWallViews(r, sb, mb);
   const bool a_shorter = !mb.known() || (ma.known() && ma.value <= mb.value);
   r.width = a_shorter ? ma : mb;
   r.length = a_shorter ? mb : ma;
   r.ceiling_height = CeilingHeight(ceiling_z, floor_z, in.scale_rel_sigma);
-  r.floor_area = FloorArea(sa, sb, floor_xy, in.scale_rel_sigma);
+  r.floor_area = FloorArea(r, sa, sb, floor_xy, in.scale_rel_sigma);
   r.doors = measure_internal::FindDoors(in, r.walls, o);
   if (walls.empty())
     r.warnings.push_back("no walls found (vertical segments reaching " +
@@ -327,6 +394,7 @@ void MeasureOptions::Check() const {
   CheckPositive("MeasureOptions.min_wall_top_m", min_wall_top_m);
   CheckPositive("MeasureOptions.min_wall_height_m", min_wall_height_m);
   CheckPositive("MeasureOptions.min_wall_length_m", min_wall_length_m);
+  CheckRange("MeasureOptions.min_corner_wall_length_m", min_corner_wall_length_m, 0.05, min_wall_length_m);
   CheckRange("MeasureOptions.manhattan_tolerance_deg", manhattan_tolerance_deg, 0.1, 44.9);
   CheckRange("MeasureOptions.full_view_fraction", full_view_fraction, 0.01, 1.0);
   CheckNonNegative("MeasureOptions.floor_support_m", floor_support_m);
@@ -343,6 +411,7 @@ OptionList MeasureOptions::ToList() const {
       .Add("min_wall_top_m", min_wall_top_m)
       .Add("min_wall_height_m", min_wall_height_m)
       .Add("min_wall_length_m", min_wall_length_m)
+      .Add("min_corner_wall_length_m", min_corner_wall_length_m)
       .Add("manhattan_tolerance_deg", manhattan_tolerance_deg)
       .Add("full_view_fraction", full_view_fraction)
       .Add("floor_support_m", floor_support_m)

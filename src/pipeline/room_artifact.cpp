@@ -31,10 +31,12 @@ void WriteRoomJson(const fs::path& file, const RoomMeasurements& room, double sc
   j["outline_complete"] = room.outline_complete;
   j["axis_deg"] = room.axis_deg;
   j["walls"] = ordered_json::array();
-  for (const auto& w : room.walls)
+  for (const auto& w : room.walls) {
     j["walls"].push_back({{"segment", w.segment}, {"normal", {w.normal.x(), w.normal.y()}}, {"offset", w.offset},
                           {"length", w.length}, {"seen_length", w.seen_length}, {"seen_fraction", w.seen_fraction},
                           {"rms", w.rms}, {"basis", w.seen ? "seen" : "extrapolated"}});
+    if (w.from != w.to) j["walls"].back()["side"] = {{w.from.x(), w.from.y()}, {w.to.x(), w.to.y()}};
+  }
   j["doors"] = ordered_json::array();
   for (const auto& d : room.doors)
     j["doors"].push_back({{"wall_segment", d.wall_segment}, {"centre", {d.centre.x(), d.centre.y()}}, {"kind", d.kind},

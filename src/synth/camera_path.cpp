@@ -46,6 +46,23 @@ Loop WalkLoop(const SynthScene& s) {
   return {{s.width / 2, s.depth / 2}, {s.width / 2 - inset_x, s.depth / 2 - inset_y}};
 }
 
+constexpr double kBlockClearance = 0.6;  // metres between a camera and the L's corner block
+
+// Whether p stands in the corner block (grown by the clearance), and if so the nearest place beside it.
+bool InBlock(const SynthScene& s, const Vector2d& p, Vector2d* moved = nullptr) {
+  if (s.corner_block < 0) return false;
+  const Box& b = s.boxes[static_cast<std::size_t>(s.corner_block)];
+  const Vector2d lo = b.center.head<2>() - b.half.head<2>() - Vector2d::Constant(kBlockClearance);
+  const Vector2d hi = b.center.head<2>() + b.half.head<2>() + Vector2d::Constant(kBlockClearance);
+  if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) return false;
+  if (moved) {
+    // Out through the block's faces that look into the room (the others stand against the outer walls).
+    const double x = b.center.x() < s.width / 2 ? hi.x() : lo.x(), y = b.center.y() < s.depth / 2 ? hi.y() : lo.y();
+    *moved = std::abs(x - p.x()) < std::abs(y - p.y()) ? Vector2d(x, p.y()) : Vector2d(p.x(), y);
+  }
+  return true;
+}
+
 std::string FrameName(int i, const char* prefix) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%s%04d", prefix, i);
@@ -81,8 +98,11 @@ void GenerateCameras(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
     SynthCameraPose pose;
     if (cfg.path == CapturePath::kCollection) {
       // Scattered viewpoints in the free middle of the room, each looking at a random target.
-      const Vector2d p(rng.Uniform(s.width / 2 - loop.radii.x(), s.width / 2 + loop.radii.x()),
-                       rng.Uniform(s.depth / 2 - loop.radii.y(), s.depth / 2 + loop.radii.y()));
+      Vector2d p;
+      do {
+        p = {rng.Uniform(s.width / 2 - loop.radii.x(), s.width / 2 + loop.radii.x()),
+             rng.Uniform(s.depth / 2 - loop.radii.y(), s.depth / 2 + loop.radii.y())};
+      } while (InBlock(s, p));
       Vector2d target;
       do {
         target = {rng.Uniform(0.2, s.width - 0.2), rng.Uniform(0.2, s.depth - 0.2)};
@@ -104,7 +124,8 @@ void GenerateCameras(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
         a = start + 2 * M_PI * i / n;
         pose.name = FrameName(i, "img_");
       }
-      const Vector2d p = loop.At(a, seed);
+      Vector2d p = loop.At(a, seed);
+      InBlock(s, p, &p);
       const Vector2d inward = loop.center - p;
       const double yaw = std::atan2(inward.y(), inward.x()) + 0.45 * Wobble(a * 2.0, seed + 4);
       pose.center = Vector3d(p.x(), p.y(), height_at(a * 2.0));

@@ -60,6 +60,14 @@ const char* RoomKindName(RoomKind k) {
   return "?";
 }
 
+const char* RoomShapeName(RoomShape s) { return s == RoomShape::kL ? "l" : "rectangle"; }
+
+RoomShape ParseRoomShape(const std::string& name) {
+  for (RoomShape s : {RoomShape::kRectangle, RoomShape::kL})
+    if (name == RoomShapeName(s)) return s;
+  throw Error(ErrorKind::kUsage, "--room-shape: unknown shape \"" + name + "\" (one of rectangle, l)");
+}
+
 RoomKind ParseRoomKind(const std::string& name) {
   std::string all;
   for (RoomKind k : kRoomKinds) {
@@ -152,7 +160,17 @@ ordered_json TruthJson(const SynthConfig& cfg, const SynthScene& s, const std::s
   j["units"] = "metres";
   j["frame"] = "right-handed, z up, floor at z = 0; cameras x right, y down, z forward (COLMAP)";
   j["path"] = cfg.path == CapturePath::kWalk ? "walk" : cfg.path == CapturePath::kVideo ? "video" : "collection";
-  j["room"] = {{"width", s.width}, {"depth", s.depth}, {"ceiling", s.ceiling}, {"kind", RoomKindName(cfg.room_kind)}};
+  j["room"] = {{"width", s.width}, {"depth", s.depth}, {"ceiling", s.ceiling}, {"kind", RoomKindName(cfg.room_kind)},
+               {"shape", RoomShapeName(cfg.room_shape)}};
+  double twice = 0;
+  ordered_json outline = ordered_json::array();
+  for (std::size_t k = 0; k < s.outline.size(); ++k) {
+    const Eigen::Vector2d &p = s.outline[k], &q = s.outline[(k + 1) % s.outline.size()];
+    outline.push_back({p.x(), p.y()});
+    twice += p.x() * q.y() - q.x() * p.y();
+  }
+  j["room"]["outline"] = outline;
+  j["room"]["floor_area"] = twice / 2;
   j["camera"] = {{"model", std::string(s.camera.Info().name)},
                  {"width", s.camera.width},
                  {"height", s.camera.height},

@@ -156,6 +156,45 @@ class Builder {
     if (cfg_.distractors) Clutter(p, yaw, top, w, d);
   }
 
+  // The room's outline, and for an L the full-height block in one corner that makes it one: a part
+  // of the room (wall material, no object), whose two faces are walls, and which nothing may stand in.
+  void Shape() {
+    const double W = s_.width, D = s_.depth;
+    s_.outline = {{0, 0}, {W, 0}, {W, D}, {0, D}};
+    if (cfg_.room_shape != RoomShape::kL) return;
+    const int corner = rng_.UniformInt(0, 3);
+    const double bw = std::max(1.1, rng_.Uniform(0.3, 0.45) * W), bd = std::max(1.1, rng_.Uniform(0.3, 0.45) * D);
+    const double x0 = corner == 1 || corner == 2 ? W - bw : 0, y0 = corner >= 2 ? D - bd : 0;
+    Box block;
+    block.center = Vector3d(x0 + bw / 2, y0 + bd / 2, s_.ceiling / 2);
+    block.half = Vector3d(bw / 2, bd / 2, s_.ceiling / 2);
+    block.material = s_.wall_material[corner];
+    s_.boxes.push_back(block);
+    s_.corner_block = static_cast<int>(s_.boxes.size()) - 1;
+    used_.push_back({{x0 + bw / 2, y0 + bd / 2}, {bw / 2, bd / 2}, 0});
+    // The stretches of the outer walls inside it (walls 0: y = 0, 1: x = W, 2: y = D, 3: x = 0).
+    const double x1 = x0 + bw, y1 = y0 + bd;
+    if (corner <= 1) wall_used_.push_back({0, x0, x1, 0, s_.ceiling, false});
+    if (corner == 1 || corner == 2) wall_used_.push_back({1, y0, y1, 0, s_.ceiling, false});
+    if (corner >= 2) wall_used_.push_back({2, W - x1, W - x0, 0, s_.ceiling, false});
+    if (corner == 0 || corner == 3) wall_used_.push_back({3, D - y1, D - y0, 0, s_.ceiling, false});
+    // The rectangle's corner replaced by the notch's three: on the side coming in, the inner corner, the side going out.
+    const Vector2d in[4] = {{0, bd}, {W - bw, 0}, {W, D - bd}, {bw, D}};
+    const Vector2d inner[4] = {{bw, bd}, {W - bw, bd}, {W - bw, D - bd}, {bw, D - bd}};
+    const Vector2d out[4] = {{bw, 0}, {W, bd}, {W - bw, D}, {0, D - bd}};
+    std::vector<Vector2d> outline;
+    for (int k = 0; k < 4; ++k) {
+      if (k != corner) {
+        outline.push_back(s_.outline[static_cast<std::size_t>(k)]);
+        continue;
+      }
+      outline.push_back(in[k]);
+      outline.push_back(inner[k]);
+      outline.push_back(out[k]);
+    }
+    s_.outline = outline;
+  }
+
   // Books, boxes and laptops on a surface: horizontal surfaces at other heights.
   void Clutter(const Vector2d& p, double yaw, double top, double w, double d) {
     const int n = rng_.UniformInt(0, 3);
@@ -338,21 +377,49 @@ class Builder {
     const int board = RandomWood();
     const double h = rng_.Uniform(0.06, 0.12);
     for (int w = 0; w < 4; ++w) {
+      // The stretch of the wall in the room: an L's corner block covers one end of two walls.
+      double from = 0, to = WallLength(w);
+      for (const auto& r : wall_used_) {
+        if (r.wall != w) continue;
+        if (r.a <= 1e-9) from = r.b;
+        else to = r.a;
+      }
       Vector2d c;
       double yaw;
-      WallPlace(w, WallLength(w) / 2, 0.0, c, yaw);
+      WallPlace(w, (from + to) / 2, 0.0, c, yaw);
       Begin(FurnitureClass::kClutter, c, yaw, h);
-      Part({-WallLength(w) / 2 + 0.015, 0.0, 0}, {WallLength(w) / 2 - 0.015, 0.015, h}, board);
+      Part({-(to - from) / 2 + 0.015, 0.0, 0}, {(to - from) / 2 - 0.015, 0.015, h}, board);
       const int sockets = rng_.UniformInt(1, 3);
       const int plate = AddMaterial(MaterialKind::kPlaster, Rgb(0.97, 0.97, 0.95), Vector3d::Zero(), 0.1);
       for (int k = 0; k < sockets; ++k) {
         const double along = rng_.Uniform(0.3, WallLength(w) - 0.3);
         const double z = rng_.Chance(0.6) ? rng_.Uniform(0.25, 0.35) : rng_.Uniform(1.0, 1.15);
+        if (along < from + 0.1 || along > to - 0.1) continue;  // behind the block
         WallPlace(w, along, 0.0, c, yaw);
         Begin(FurnitureClass::kClutter, c, yaw, z + 0.04);
         Part({-0.04, 0.0, z - 0.04}, {0.04, 0.012, z + 0.04}, plate);
         Part({-0.012, 0.012, z - 0.012}, {0.012, 0.016, z + 0.012}, Metal());
       }
+    }
+    BlockSkirting(board, h);
+  }
+
+  // The L's corner block gets the skirting of the walls it is part of, along its two faces.
+  void BlockSkirting(int board, double h) {
+    if (s_.corner_block < 0) return;
+    const Box& b = s_.boxes[static_cast<std::size_t>(s_.corner_block)];
+    const Vector2d lo = b.center.head<2>() - b.half.head<2>(), hi = b.center.head<2>() + b.half.head<2>();
+    const bool at_x0 = lo.x() <= 1e-9, at_y0 = lo.y() <= 1e-9;
+    const double x = at_x0 ? hi.x() : lo.x(), y = at_y0 ? hi.y() : lo.y();
+    // Facing +x or -x (yaw turning local +y into the room), then +y or -y.
+    const struct {
+      Vector2d centre;
+      double yaw, length;
+    } faces[2] = {{{x, b.center.y()}, at_x0 ? -M_PI / 2 : M_PI / 2, hi.y() - lo.y()},
+                  {{b.center.x(), y}, at_y0 ? 0.0 : M_PI, hi.x() - lo.x()}};
+    for (const auto& f : faces) {
+      Begin(FurnitureClass::kClutter, f.centre, f.yaw, h);
+      Part({-f.length / 2 + 0.015, 0.0, 0}, {f.length / 2 - 0.015, 0.015, h}, board);
     }
   }
 
@@ -595,6 +662,8 @@ void GenerateLayout(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
                                        Vector3d::Zero(), 0.1);
   }
   s.ceiling_material = b.AddMaterial(MaterialKind::kPlaster, Vector3d::Constant(0.93), Vector3d::Zero(), 0.1);
+
+  b.Shape();
 
   // Skirting boards along every wall and a few sockets and switches: the small details on
   // otherwise bare walls that a real room has.

@@ -74,6 +74,40 @@ TEST(FloorPlan, SidesAreDrawnByWhatTheyRestOnAndSpansCarryTheirIntervals) {
   EXPECT_THROW(BuildFloorPlan(none), Error);
 }
 
+TEST(FloorPlan, AnLShapedRoomHasSixWallsAndItsLabelsInsideIt) {
+  // 6 x 5 m less the 4 x 3 m corner at x > 2, y > 2, its axis at 90 degrees: the corners' mean
+  // (2.67, 2.33) is in the cut corner, the area's centroid (2.33, 1.83) in the room.
+  RoomMeasurements r;
+  r.axis_deg = 90;
+  r.outline = {{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 5}, {0, 5}};
+  r.outline_complete = true;
+  for (std::size_t k = 0; k < 6; ++k) {
+    const Eigen::Vector2d a = r.outline[k], b = r.outline[(k + 1) % 6], d = (b - a).normalized();
+    WallMeasure w;
+    w.normal = Eigen::Vector2d(-d.y(), d.x());
+    w.offset = w.normal.dot(a);
+    w.seen = true;
+    r.walls.push_back(w);
+  }
+  r.width = Figure(5.0, 0.1);
+  r.length = Figure(6.0, 0.1);
+  r.floor_area = Figure(18.0, 0.5);
+  r.ceiling_height = Figure(2.5, 0.05);
+  const FloorPlan plan = BuildFloorPlan(r);
+  ASSERT_EQ(plan.lines.size(), 6u);
+  for (const auto& l : plan.lines) EXPECT_EQ(l.layer, PlanLayer::kWallSeen);
+  const PlanText *floor = nullptr, *ceiling = nullptr;
+  for (const auto& t : plan.texts) {
+    if (t.text.rfind("floor ", 0) == 0) floor = &t;
+    if (t.text.rfind("ceiling ", 0) == 0) ceiling = &t;
+  }
+  ASSERT_TRUE(floor && ceiling);
+  auto in_room = [](const Eigen::Vector2d& p) { return p.x() > 0 && p.y() > 0 && p.x() < 6 && p.y() < 5 && !(p.x() > 2 && p.y() > 2); };
+  EXPECT_TRUE(in_room(floor->at)) << floor->at.transpose();
+  EXPECT_TRUE(in_room(ceiling->at)) << ceiling->at.transpose();
+  EXPECT_GT(std::abs(floor->at.y() - ceiling->at.y()), 0.25) << "one line above the other on the page";
+}
+
 TEST(FloorPlan, SvgDrawsEveryLineAndLabel) {
   const std::string svg = FloorPlanSvg(BuildFloorPlan(TurnedRoom()), "test room");
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u);

@@ -154,3 +154,89 @@ TEST(MeasureRoom, AFloorReachingPastAWallWidensTheIntervalAndWarns) {
   const RoomMeasurements clean = MeasureRoom(BoxRoom(4.0, 5.5, 2.6, 0.0).in);
   EXPECT_LT((clean.width.hi95 - clean.width.lo95) / 2, 0.2) << "without it the interval is the scale's";
 }
+
+namespace {
+
+// An L: the 6 x 5 m rectangle less its 2 x 2 m corner at u > 4, v > 3 (a chimney breast, a
+// bathroom built into a bedroom's corner), with a table and a chair's seat.
+RoomBuilder LRoom(double yaw, bool ceiling) {
+  RoomBuilder b;
+  b.yaw = yaw;
+  const int floor = b.AddSegment(SegmentClass::kHorizontal, true);
+  b.Horizontal(floor, 0, 6, 0, 3, 0);
+  b.Horizontal(floor, 0, 4, 3.05, 5, 0);
+  if (ceiling) {
+    const int c = b.AddSegment(SegmentClass::kHorizontal, false, true);
+    b.Horizontal(c, 0, 6, 0, 3, 2.5);
+    b.Horizontal(c, 0, 4, 3.05, 5, 2.5);
+  }
+  const double corners[7][2] = {{0, 0}, {6, 0}, {6, 3}, {4, 3}, {4, 5}, {0, 5}, {0, 0}};
+  for (int k = 0; k < 6; ++k)
+    b.Vertical(b.AddSegment(SegmentClass::kVertical), corners[k][0], corners[k][1], corners[k + 1][0], corners[k + 1][1], 0, 2.5);
+  b.Horizontal(b.AddSegment(SegmentClass::kHorizontal), 1.0, 2.2, 1.0, 1.8, 0.74);
+  b.Horizontal(b.AddSegment(SegmentClass::kHorizontal), 2.5, 2.95, 1.0, 1.45, 0.46);
+  b.in.scale_rel_sigma = 0.02;
+  return b;
+}
+
+}  // namespace
+
+TEST(MeasureRoom, AnLShapedRoomHasSixSidesAndItsOwnArea) {
+  for (double yaw_deg : {0.0, 23.0}) {
+    for (bool ceiling : {false, true}) {
+      SCOPED_TRACE(std::to_string(yaw_deg) + (ceiling ? " with its ceiling" : " without a ceiling"));
+      const RoomBuilder b = LRoom(yaw_deg * M_PI / 180, ceiling);
+      const RoomMeasurements r = MeasureRoom(b.in);
+      ASSERT_EQ(r.outline.size(), 6u) << "the corner the walls close off is cut away";
+      EXPECT_TRUE(r.outline_complete);
+      ASSERT_EQ(r.walls.size(), 6u);
+      ExpectCovers(r.width, 5.0, 0.03);
+      ExpectCovers(r.length, 6.0, 0.03);
+      ExpectCovers(r.floor_area, 26.0, 0.3);
+      EXPECT_NE(r.floor_area.basis.find("6 walls"), std::string::npos) << r.floor_area.basis;
+      // The sides in order, each with its wall, all seen: 6, 3, 2, 2, 4, 5 m from some corner on.
+      std::vector<double> lengths;
+      for (const auto& w : r.walls) {
+        lengths.push_back(w.length);
+        EXPECT_TRUE(w.seen) << w.segment;
+        EXPECT_NEAR(w.normal.dot(0.5 * (w.from + w.to)), w.offset, 1e-9);
+      }
+      std::sort(lengths.begin(), lengths.end());
+      const double expected[6] = {2, 2, 3, 4, 5, 6};
+      for (int k = 0; k < 6; ++k) EXPECT_NEAR(lengths[static_cast<std::size_t>(k)], expected[k], 0.05);
+      // Counter-clockwise: the room on the left of every side, so every inward normal points at the room's floor.
+      double twice = 0;
+      for (std::size_t k = 0; k < 6; ++k) {
+        const auto& p = r.outline[k];
+        const auto& q = r.outline[(k + 1) % 6];
+        twice += p.x() * q.y() - q.x() * p.y();
+      }
+      EXPECT_NEAR(twice / 2, 26.0, 0.3);
+    }
+  }
+}
+
+TEST(MeasureRoom, AnUnseenCornerBehindATallShelfStaysInTheRoom) {
+  // The floor of the corner u > 3, v > 4 is hidden (nothing of it in the cloud); a tall shelf's
+  // front stands across it at v = 4.4 but nothing closes the corner off along u = 3: the outline
+  // stays the rectangle.
+  RoomBuilder b;
+  const int floor = b.AddSegment(SegmentClass::kHorizontal, true);
+  b.Horizontal(floor, 0, 4, 0, 4, 0);
+  b.Horizontal(floor, 0, 3, 4.05, 5.5, 0);
+  const double corners[5][2] = {{0, 0}, {4, 0}, {4, 5.5}, {0, 5.5}, {0, 0}};
+  for (int k = 0; k < 4; ++k)
+    b.Vertical(b.AddSegment(SegmentClass::kVertical), corners[k][0], corners[k][1], corners[k + 1][0], corners[k + 1][1], 0, 2.6);
+  b.Vertical(b.AddSegment(SegmentClass::kVertical), 2.8, 4.4, 4.0, 4.4, 0, 2.0);  // the shelf's front
+  b.in.scale_rel_sigma = 0.02;
+  const RoomMeasurements r = MeasureRoom(b.in);
+  EXPECT_EQ(r.outline.size(), 4u);
+  EXPECT_EQ(r.walls.size(), 4u);
+  ExpectCovers(r.floor_area, 22.0, 0.25);
+
+  // Where walls do close it off on both sides it meets the room, it is cut away.
+  b.Vertical(b.AddSegment(SegmentClass::kVertical), 3.0, 4.4, 3.0, 5.5, 0, 2.6);
+  const RoomMeasurements cut = MeasureRoom(b.in);
+  EXPECT_EQ(cut.outline.size(), 6u);
+  ExpectCovers(cut.floor_area, 22.0 - 1.0 * 1.1, 0.3);
+}

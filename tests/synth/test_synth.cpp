@@ -122,6 +122,53 @@ TEST(Synth, LayoutInvariantsOverManySeeds) {
   }
 }
 
+TEST(Synth, AnLShapedRoomIsTheRectangleLessAFullHeightCornerBlock) {
+  int corners_seen[4] = {0, 0, 0, 0};
+  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+    SynthConfig cfg = SynthPreset("default");
+    cfg.seed = seed;
+    cfg.room_shape = RoomShape::kL;
+    if (seed % 2 == 0) cfg.path = CapturePath::kCollection;
+    const SynthScene s = GenerateScene(cfg);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ASSERT_GE(s.corner_block, 0);
+    const Box& block = s.boxes[static_cast<std::size_t>(s.corner_block)];
+    const Eigen::Vector3d lo = block.center - block.half, hi = block.center + block.half;
+    EXPECT_NEAR(lo.z(), 0, 1e-9);
+    EXPECT_NEAR(hi.z(), s.ceiling, 1e-9);
+    // In a corner: it touches one wall of each axis.
+    const bool at_x0 = std::abs(lo.x()) < 1e-9, at_y0 = std::abs(lo.y()) < 1e-9;
+    EXPECT_TRUE(at_x0 || std::abs(hi.x() - s.width) < 1e-9);
+    EXPECT_TRUE(at_y0 || std::abs(hi.y() - s.depth) < 1e-9);
+    ++corners_seen[at_x0 ? (at_y0 ? 0 : 3) : (at_y0 ? 1 : 2)];
+    // The outline: six corners, counter-clockwise, its area the rectangle's less the block's.
+    ASSERT_EQ(s.outline.size(), 6u);
+    double twice = 0;
+    for (std::size_t k = 0; k < 6; ++k)
+      twice += s.outline[k].x() * s.outline[(k + 1) % 6].y() - s.outline[(k + 1) % 6].x() * s.outline[k].y();
+    EXPECT_NEAR(twice / 2, s.width * s.depth - 4 * block.half.x() * block.half.y(), 1e-9);
+    for (const auto& p : s.outline) EXPECT_FALSE(InsideBox(block, Eigen::Vector3d(p.x(), p.y(), 1.0), 1e-6));
+    // Nothing stands in it and no camera is within half a metre of it.
+    for (const auto& o : s.objects)
+      for (int b : o.boxes) {
+        const Box& part = s.boxes[static_cast<std::size_t>(b)];
+        EXPECT_FALSE(InsideBox(block, Eigen::Vector3d(part.center.x(), part.center.y(), 1.0), 0.0))
+            << FurnitureClassName(o.cls) << " in the corner block";
+      }
+    for (const auto& p : s.poses) {
+      const Eigen::Vector2d c = p.center.head<2>();
+      const Eigen::Vector2d gap = (lo.head<2>() - c).cwiseMax(c - hi.head<2>()).cwiseMax(0.0);
+      EXPECT_GT(gap.norm(), 0.5) << p.name;
+    }
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_GT(corners_seen[k], 0) << "corner " << k;
+  // The rectangle keeps its four corners and no block.
+  const SynthScene r = GenerateScene(Tiny(3));
+  EXPECT_EQ(r.corner_block, -1);
+  EXPECT_EQ(r.outline.size(), 4u);
+  EXPECT_THROW(ParseRoomShape("round"), Error);
+}
+
 TEST(Synth, RoomKindsFurnishAsNamed) {
   // Counts of each class over 6 seeds per kind: what the scale corpus relies on each kind to hold.
   auto count = [](RoomKind kind, std::uint64_t seed) {
