@@ -1,5 +1,6 @@
 // The floor plan's geometry: sides classed by the wall they rest on, wall lengths, dimension
 // lines for the room's two principal spans outside the outline.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -49,6 +50,27 @@ void AddSpan(FloorPlan& plan, const std::vector<Eigen::Vector2d>& outline, const
   plan.dimensions.push_back(d);
   Extend(plan, d.line_a - 0.3 * normal);
   Extend(plan, d.line_b - 0.3 * normal);
+}
+
+// Where along the side from a to b its length label goes: the middle of the longest stretch that
+// no door on its wall (with its swing, a leaf's width to either side of its centre) covers.
+double LabelPlace(const RoomMeasurements& room, const WallMeasure& wall, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const double length = (b - a).norm();
+  const Eigen::Vector2d along = (b - a) / length;
+  std::vector<std::pair<double, double>> doors;
+  for (const DoorMeasure& d : room.doors)
+    if (d.wall_segment == wall.segment && d.width.known()) {
+      const double t = along.dot(d.centre - a);
+      doors.emplace_back(t - d.width.value, t + d.width.value);
+    }
+  std::sort(doors.begin(), doors.end());
+  double best_from = 0, best_to = 0, from = 0;
+  for (const auto& [lo, hi] : doors) {
+    if (lo - from > best_to - best_from) best_from = from, best_to = lo;
+    from = std::max(from, hi);
+  }
+  if (length - from > best_to - best_from) best_from = from, best_to = length;
+  return best_to > best_from ? (best_from + best_to) / 2 : length / 2;
 }
 
 // The centroid of a polygon's area (the corners' mean when it has none).
@@ -153,10 +175,10 @@ FloorPlan BuildFloorPlan(const RoomMeasurements& room) {
     const PlanLayer layer = !wall ? PlanLayer::kOpenSide : wall->seen ? PlanLayer::kWallSeen : PlanLayer::kWallExtrapolated;
     plan.lines.push_back({a, b, layer});
     Extend(plan, a);
-    if (wall) {  // its length inside the room, along the side
+    if (wall) {  // its length inside the room, along the side, clear of its doors' swings
       const Eigen::Vector2d along = (b - a).normalized();
-      plan.texts.push_back({(a + b) / 2 + 0.25 * wall->normal, 0.12, floorplan::ReadableAngleDeg(along),
-                            Metres((b - a).norm()) + (wall->seen ? "" : " (extrapolated)")});
+      plan.texts.push_back({a + LabelPlace(room, *wall, a, b) * along + 0.25 * wall->normal, 0.12,
+                            floorplan::ReadableAngleDeg(along), Metres((b - a).norm()) + (wall->seen ? "" : " (extrapolated)")});
     }
   }
   for (const DoorMeasure& d : room.doors) AddDoor(plan, room, d);

@@ -215,9 +215,16 @@ TEST(FloorPlan, ADoorIsItsOpeningItsLeafAndItsSwing) {
       EXPECT_GE(v.dot(p - o), -1e-9) << "the door swings into the room";
       EXPECT_LE((p - hinge).norm(), 0.9 + 1e-9) << "within the leaf's reach of its hinge";
     }
-  bool label = false;
-  for (const auto& t : plan.texts) label |= t.text == "door 0.90 m +- 0.05";
+  bool label = false, length = false;
+  for (const auto& t : plan.texts) {
+    label |= t.text == "door 0.90 m +- 0.05";
+    if (t.text == "5.00 m") {  // the wall's length, clear of the door's swing (its middle, 2.5 m along, is not)
+      length = true;
+      EXPECT_GT(std::abs(u.dot(t.at - o) - 2.0), 0.9) << u.dot(t.at - o);
+    }
+  }
   EXPECT_TRUE(label);
+  EXPECT_TRUE(length);
   WriteFloorPlanDxf(plan, tmp / "plan.dxf");
   std::map<std::string, int> by_layer;
   for (const auto& e : ReadDxf(tmp / "plan.dxf").entities) ++by_layer[e.values.find(8)->second];
