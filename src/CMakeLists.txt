@@ -25,8 +25,8 @@ metricsfm_add_stage(sfm SOURCES sfm/matching.cpp
 metricsfm_add_stage(synth
   SOURCES synth/layout.cpp synth/camera_path.cpp synth/textures.cpp synth/tracer.cpp synth/render.cpp
           synth/scan.cpp synth/dataset.cpp synth/scene_rays.cpp
-  DEPS metricsfm_io metricsfm_common nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_videoio
-       Threads::Threads)
+  DEPS metricsfm_geometry metricsfm_io metricsfm_common nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs
+       opencv_videoio Threads::Threads)
 
 foreach(folder geometry dense segment align scale refine measure floorplan eval batch report pipeline)
   add_subdirectory(${folder})

@@ -3,4 +3,4 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(DXFLIB REQUIRED IMPORTED_TARGET dxflib)
 metricsfm_add_stage(floorplan
   SOURCES floor_plan.cpp svg.cpp dxf.cpp
-  DEPS metricsfm_measure metricsfm_common Eigen3::Eigen PkgConfig::DXFLIB)
+  DEPS metricsfm_measure metricsfm_geometry metricsfm_common Eigen3::Eigen PkgConfig::DXFLIB)

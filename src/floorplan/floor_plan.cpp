@@ -6,6 +6,7 @@
 
 #include "drawing.hpp"
 #include "metricsfm/error.hpp"
+#include "metricsfm/geometry/plane_analysis.hpp"
 
 namespace metricsfm {
 namespace {
@@ -71,20 +72,6 @@ double LabelPlace(const RoomMeasurements& room, const WallMeasure& wall, const E
   }
   if (length - from > best_to - best_from) best_from = from, best_to = length;
   return best_to > best_from ? (best_from + best_to) / 2 : length / 2;
-}
-
-// The centroid of a polygon's area (the corners' mean when it has none).
-Eigen::Vector2d AreaCentroid(const std::vector<Eigen::Vector2d>& poly) {
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero(), mean = Eigen::Vector2d::Zero();
-  double twice = 0;
-  for (std::size_t k = 0; k < poly.size(); ++k) {
-    const Eigen::Vector2d &p = poly[k], &q = poly[(k + 1) % poly.size()];
-    const double cross = p.x() * q.y() - q.x() * p.y();
-    twice += cross;
-    sum += cross * (p + q);
-    mean += p / static_cast<double>(poly.size());
-  }
-  return std::abs(twice) > 1e-9 ? Eigen::Vector2d(sum / (3 * twice)) : mean;
 }
 
 }  // namespace
@@ -197,7 +184,7 @@ FloorPlan BuildFloorPlan(const RoomMeasurements& room) {
   AddSpan(plan, room.outline, v, -u, u_long ? room.width : room.length);
   // The labels at the floor's centroid (inside an L, where the corners' mean may not be), one
   // above another on the page (its y is the model's y).
-  const Eigen::Vector2d centre = AreaCentroid(room.outline), line(0, 0.3);
+  const Eigen::Vector2d centre = geometry::PolygonCentroid(room.outline), line(0, 0.3);
   if (room.floor_area.known())
     plan.texts.push_back({centre, 0.16, 0, "floor " + PlanLabel(room.floor_area, "m2")});
   if (room.ceiling_height.known())

@@ -280,9 +280,28 @@ double ConvexHullArea(std::vector<Eigen::Vector2d> p) {
     while (k >= t && cross(hull[k - 2], hull[k - 1], p[i - 1]) <= 0) --k;
     hull[k++] = p[i - 1];
   }
-  double area = 0;
-  for (std::size_t i = 0; i + 1 < k; ++i) area += hull[i].x() * hull[i + 1].y() - hull[i + 1].x() * hull[i].y();
-  return std::abs(area) / 2;
+  hull.resize(k - 1);  // the chain ends where it began
+  return std::abs(PolygonArea(hull));
+}
+
+double PolygonArea(const std::vector<Eigen::Vector2d>& polygon) {
+  double twice = 0;
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Eigen::Vector2d &p = polygon[k], &q = polygon[(k + 1) % polygon.size()];
+    twice += p.x() * q.y() - q.x() * p.y();
+  }
+  return twice / 2;
+}
+
+Eigen::Vector2d PolygonCentroid(const std::vector<Eigen::Vector2d>& polygon) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero(), mean = Eigen::Vector2d::Zero();
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Eigen::Vector2d &p = polygon[k], &q = polygon[(k + 1) % polygon.size()];
+    sum += (p.x() * q.y() - q.x() * p.y()) * (p + q);
+    mean += p / static_cast<double>(polygon.size());
+  }
+  const double area = PolygonArea(polygon);
+  return std::abs(area) > 1e-12 ? Eigen::Vector2d(sum / (6 * area)) : mean;
 }
 
 PlaneAnalysis AnalysePlanes(const std::vector<Eigen::Vector3f>& points, const PlaneAnalysisOptions& opt,

@@ -73,19 +73,22 @@ double Coverage(const OutlineInputs& in, int axis, double at, double s0, double 
   return static_cast<double>(closed) / steps;
 }
 
+// How far in from the edges of the i-th cell between `lines` points are counted: kShrink, or a
+// quarter of a narrow cell.
+double Margin(const std::vector<Line>& lines, int i) {
+  return std::min(kShrink, 0.25 * (lines[static_cast<std::size_t>(i) + 1].at - lines[static_cast<std::size_t>(i)].at));
+}
+
 void CountEvidence(const OutlineInputs& in, Grid& g) {
   g.count.assign(static_cast<std::size_t>(g.nu * g.nv), 0);
   auto cell_of = [](const std::vector<Line>& lines, double x) {
     const auto it = std::upper_bound(lines.begin(), lines.end(), x, [](double v, const Line& l) { return v < l.at; });
     return static_cast<int>(it - lines.begin()) - 1;
   };
-  auto shrink = [](const std::vector<Line>& lines, int i) {
-    return std::min(kShrink, 0.25 * (lines[static_cast<std::size_t>(i) + 1].at - lines[static_cast<std::size_t>(i)].at));
-  };
   for (const auto& p : in.evidence) {
     const int i = cell_of(g.lines[0], p.x()), j = cell_of(g.lines[1], p.y());
     if (i < 0 || j < 0 || i >= g.nu || j >= g.nv) continue;
-    const double su = shrink(g.lines[0], i), sv = shrink(g.lines[1], j);
+    const double su = Margin(g.lines[0], i), sv = Margin(g.lines[1], j);
     const auto ui = static_cast<std::size_t>(i), vj = static_cast<std::size_t>(j);
     if (p.x() < g.lines[0][ui].at + su || p.x() > g.lines[0][ui + 1].at - su || p.y() < g.lines[1][vj].at + sv ||
         p.y() > g.lines[1][vj + 1].at - sv)
@@ -105,7 +108,7 @@ std::vector<char> EmptyCells(const OutlineInputs& in, const Grid& g) {
     for (int i = 0; i < g.nu; ++i) {
       const auto ui = static_cast<std::size_t>(i), vj = static_cast<std::size_t>(j);
       const double du = g.lines[0][ui + 1].at - g.lines[0][ui].at, dv = g.lines[1][vj + 1].at - g.lines[1][vj].at;
-      const double shrunk = (du - 2 * std::min(kShrink, 0.25 * du)) * (dv - 2 * std::min(kShrink, 0.25 * dv));
+      const double shrunk = (du - 2 * Margin(g.lines[0], i)) * (dv - 2 * Margin(g.lines[1], j));
       empty[static_cast<std::size_t>(g.Index(i, j))] = g.count[static_cast<std::size_t>(g.Index(i, j))] < kEmptyShare * density * shrunk;
     }
   return empty;
@@ -288,12 +291,6 @@ std::vector<OutlineSide> RectilinearOutline(const OutlineInputs& in) {
   if (std::all_of(g.inside.begin(), g.inside.end(), [](char c) { return c != 0; })) return Rectangle(in);
   std::vector<OutlineSide> sides = TraceBoundary(in, g);
   return sides.empty() ? Rectangle(in) : sides;
-}
-
-double PolygonArea(const std::vector<OutlineSide>& sides) {
-  double twice = 0;
-  for (const auto& s : sides) twice += s.from.x() * s.to.y() - s.to.x() * s.from.y();
-  return twice / 2;
 }
 
 }  // namespace metricsfm::measure_internal

@@ -36,7 +36,4 @@ struct OutlineSide {
 // the corner (lo, lo) when it is in the room. The rectangle itself when no corner is closed off.
 std::vector<OutlineSide> RectilinearOutline(const OutlineInputs& in);
 
-// The area of a polygon (shoelace; positive counter-clockwise).
-double PolygonArea(const std::vector<OutlineSide>& sides);
-
 }  // namespace metricsfm::measure_internal

@@ -89,6 +89,11 @@ double AxisAngle(const std::vector<WallFit>& walls) {
   return theta;
 }
 
+// Whether a wall's normal lies within manhattan_tolerance_deg of `axis` (either way along it).
+bool FacesAlong(const WallFit& w, const Eigen::Vector2d& axis, const MeasureOptions& o) {
+  return std::abs(w.normal.dot(axis)) >= std::cos(o.manhattan_tolerance_deg * kPi / 180);
+}
+
 // The room along one axis: its two bounding walls where found, else the floor's extent.
 struct Span {
   std::optional<WallFit> low, high;
@@ -105,10 +110,9 @@ struct Span {
 // floor there but supports the wall; a wall seen through a doorway has nothing of the room near it.
 Span FindSpan(const Eigen::Vector2d& axis, const std::vector<WallFit>& walls, const std::vector<double>& floor_along,
               const std::vector<double>& content_along, const MeasureOptions& o) {
-  const double cos_tol = std::cos(o.manhattan_tolerance_deg * kPi / 180);
   std::vector<std::pair<double, const WallFit*>> candidates;
   for (const auto& w : walls)
-    if (std::abs(w.normal.dot(axis)) >= cos_tol) candidates.emplace_back(axis.dot(w.centre), &w);
+    if (FacesAlong(w, axis, o)) candidates.emplace_back(axis.dot(w.centre), &w);
   std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   // Extremes that ignore a few stray points: the floor near a wall is often hidden behind furniture,
   // so a percentile of the points would end well short of the wall.
@@ -196,16 +200,11 @@ Measurement FloorArea(const RoomMeasurements& r, const Span& a, const Span& b, c
                       double rel_sigma) {
   Measurement m;
   if (r.outline_complete) {
-    double twice = 0, var = 0;
-    for (std::size_t k = 0; k < r.outline.size(); ++k) {
-      const Eigen::Vector2d& p = r.outline[k];
-      const Eigen::Vector2d& q = r.outline[(k + 1) % r.outline.size()];
-      twice += p.x() * q.y() - q.x() * p.y();
-    }
+    double var = 0;
     for (const auto& w : r.walls) var += std::pow(w.length * w.rms, 2);
     const double la = a.hi - a.lo, lb = b.hi - b.lo;
     var += std::pow(lb * a.overshoot, 2) + std::pow(la * b.overshoot, 2);
-    m.value = std::abs(twice) / 2;
+    m.value = std::abs(geometry::PolygonArea(r.outline));
     const double rel = std::sqrt(std::pow(2 * rel_sigma, 2) + var / (m.value * m.value));
     m.lo95 = m.value * (1 - kZ95 * rel);
     m.hi95 = m.value * (1 + kZ95 * rel);
@@ -243,10 +242,9 @@ measure_internal::OutlineInputs OutlineFrame(const Span& sa, const Span& sb, con
                                              const std::vector<Eigen::Vector2d>& vertical, const MeasureOptions& o) {
   measure_internal::OutlineInputs in;
   in.lo[0] = sa.lo, in.hi[0] = sa.hi, in.lo[1] = sb.lo, in.hi[1] = sb.hi;
-  const double cos_tol = std::cos(o.manhattan_tolerance_deg * kPi / 180);
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const WallFit& w = walls[k];
-    const int axis = std::abs(w.normal.dot(a)) >= cos_tol ? 0 : std::abs(w.normal.dot(b)) >= cos_tol ? 1 : -1;
+    const int axis = FacesAlong(w, a, o) ? 0 : FacesAlong(w, b, o) ? 1 : -1;
     if (axis < 0) continue;
     const Eigen::Vector2d& across = axis == 0 ? a : b;
     const Eigen::Vector2d& along = axis == 0 ? b : a;

@@ -7,6 +7,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "layout.hpp"
+#include "metricsfm/geometry/plane_analysis.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/io/reconstruction.hpp"
@@ -162,15 +163,10 @@ ordered_json TruthJson(const SynthConfig& cfg, const SynthScene& s, const std::s
   j["path"] = cfg.path == CapturePath::kWalk ? "walk" : cfg.path == CapturePath::kVideo ? "video" : "collection";
   j["room"] = {{"width", s.width}, {"depth", s.depth}, {"ceiling", s.ceiling}, {"kind", RoomKindName(cfg.room_kind)},
                {"shape", RoomShapeName(cfg.room_shape)}};
-  double twice = 0;
   ordered_json outline = ordered_json::array();
-  for (std::size_t k = 0; k < s.outline.size(); ++k) {
-    const Eigen::Vector2d &p = s.outline[k], &q = s.outline[(k + 1) % s.outline.size()];
-    outline.push_back({p.x(), p.y()});
-    twice += p.x() * q.y() - q.x() * p.y();
-  }
+  for (const Eigen::Vector2d& p : s.outline) outline.push_back({p.x(), p.y()});
   j["room"]["outline"] = outline;
-  j["room"]["floor_area"] = twice / 2;
+  j["room"]["floor_area"] = geometry::PolygonArea(s.outline);
   j["camera"] = {{"model", std::string(s.camera.Info().name)},
                  {"width", s.camera.width},
                  {"height", s.camera.height},

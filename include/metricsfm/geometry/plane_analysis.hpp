@@ -73,5 +73,9 @@ void FitPlane(const std::vector<Eigen::Vector3d>& pts, PlaneRegion& region);
 
 // Area of the convex hull of 2D points (Andrew's monotone chain).
 double ConvexHullArea(std::vector<Eigen::Vector2d> pts);
+// A simple polygon's signed area (shoelace: positive counter-clockwise) and the centroid of its
+// area (the corners' mean when it has none).
+double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
+Eigen::Vector2d PolygonCentroid(const std::vector<Eigen::Vector2d>& polygon);
 
 }  // namespace metricsfm::geometry
