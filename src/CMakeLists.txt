@@ -23,7 +23,7 @@ metricsfm_add_stage(sfm SOURCES sfm/matching.cpp
   DEPS metricsfm_io metricsfm_common opencv_core opencv_calib3d Threads::Threads)
 
 metricsfm_add_stage(synth
-  SOURCES synth/layout.cpp synth/camera_path.cpp synth/textures.cpp synth/tracer.cpp synth/render.cpp
+  SOURCES synth/layout.cpp synth/layout_builder.cpp synth/furniture.cpp synth/camera_path.cpp synth/textures.cpp synth/tracer.cpp synth/render.cpp
           synth/scan.cpp synth/dataset.cpp synth/scene_rays.cpp
   DEPS metricsfm_geometry metricsfm_io metricsfm_common nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs
        opencv_videoio Threads::Threads)
