@@ -7,7 +7,7 @@ metricsfm_add_stage(common SOURCES common/error.cpp common/progress.cpp common/s
 
 metricsfm_add_stage(io
   SOURCES io/atomic_file.cpp io/camera_models.cpp io/reconstruction.cpp io/model_binary.cpp
-          io/model_text.cpp io/database.cpp io/json.cpp io/ply.cpp io/point_cloud.cpp io/pcd.cpp io/pcd_read.cpp io/las.cpp
+          io/model_text.cpp io/database.cpp io/json.cpp io/ply.cpp io/ply_write.cpp io/point_cloud.cpp io/pcd.cpp io/pcd_read.cpp io/las.cpp
   DEPS metricsfm_common Eigen3::Eigen SQLite::SQLite3 nlohmann_json::nlohmann_json)
 # PCL is only needed by pcd.cpp; keep its include paths off the rest of the tree.
 target_include_directories(metricsfm_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -1,6 +1,6 @@
 // PLY (Turk 1994) as CloudCompare, MeshLab and COLMAP write it. Binary vertex data is read in
 // blocks and converted column by column into the cloud's arrays, so large files stream at disk
-// speed with one buffer of a few MB.
+// speed with one buffer of a few MB. The writer is ply_write.cpp.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -9,6 +9,7 @@
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/atomic_file.hpp"
 #include "metricsfm/io/point_cloud.hpp"
+#include "byte_order.hpp"
 #include "text_tokens.hpp"
 
 namespace metricsfm {
@@ -131,29 +132,11 @@ PlyHeader ParseHeader(io_detail::TextLines& lines, const std::string& name) {
   return h;
 }
 
-// Reverses the bytes of any 1, 2, 4 or 8 byte value (big-endian files on a little-endian host).
-template <typename T>
-T SwapBytes(T v) {
-  if constexpr (sizeof(T) == 1) {
-    return v;
-  } else {
-    using U = std::conditional_t<sizeof(T) == 2, std::uint16_t,
-                                 std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>;
-    U u;
-    std::memcpy(&u, &v, sizeof(T));
-    if constexpr (sizeof(T) == 2) u = __builtin_bswap16(u);
-    else if constexpr (sizeof(T) == 4) u = __builtin_bswap32(u);
-    else u = __builtin_bswap64(u);
-    std::memcpy(&v, &u, sizeof(T));
-    return v;
-  }
-}
-
 template <typename T>
 T LoadValue(const char* p, bool swap) {
   T v;
   std::memcpy(&v, p, sizeof(T));
-  return swap ? SwapBytes(v) : v;
+  return swap ? io_detail::SwapBytes(v) : v;
 }
 
 double LoadAsDouble(PlyType t, const char* p, bool swap) {
@@ -384,90 +367,6 @@ PointCloud ReadPly(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) ThrowBadInput(path.string(), "", "cannot open for reading");
   return ReadPly(in, path.string());
-}
-
-namespace {
-
-template <typename T>
-void PutValue(char*& p, T v, bool swap) {
-  if (swap) v = SwapBytes(v);
-  std::memcpy(p, &v, sizeof(T));
-  p += sizeof(T);
-}
-
-void PutAs(char*& p, PlyType t, double v, bool swap) {
-  switch (t) {
-    case PlyType::kInt8: PutValue(p, static_cast<std::int8_t>(v), swap); break;
-    case PlyType::kUInt8: PutValue(p, static_cast<std::uint8_t>(v), swap); break;
-    case PlyType::kInt16: PutValue(p, static_cast<std::int16_t>(v), swap); break;
-    case PlyType::kUInt16: PutValue(p, static_cast<std::uint16_t>(v), swap); break;
-    case PlyType::kInt32: PutValue(p, static_cast<std::int32_t>(v), swap); break;
-    case PlyType::kUInt32: PutValue(p, static_cast<std::uint32_t>(v), swap); break;
-    case PlyType::kFloat32: PutValue(p, static_cast<float>(v), swap); break;
-    case PlyType::kFloat64: PutValue(p, v, swap); break;
-  }
-}
-
-}  // namespace
-
-void WritePly(const PointCloud& cloud, std::ostream& out, PlyFormat format) {
-  cloud.Validate("PLY writer");
-  const bool normals = cloud.has_normals(), colors = cloud.has_colors();
-  std::vector<const ScalarField*> fields;
-  for (const auto& f : cloud.fields)
-    if (!f.values.empty()) fields.push_back(&f);
-  out << "ply\nformat "
-      << (format == PlyFormat::kAscii ? "ascii" : format == PlyFormat::kBinaryLittleEndian ? "binary_little_endian" : "binary_big_endian")
-      << " 1.0\ncomment written by metricsfm\nelement vertex " << cloud.size() << "\n"
-      << "property float x\nproperty float y\nproperty float z\n";
-  if (normals) out << "property float nx\nproperty float ny\nproperty float nz\n";
-  if (colors) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-  for (const auto* f : fields) out << "property " << PlyTypeName(f->type) << ' ' << f->name << "\n";
-  out << "end_header\n";
-
-  const std::size_t n = cloud.size();
-  if (format == PlyFormat::kAscii) {
-    out.precision(9);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto& p = cloud.positions[i];
-      out << p.x() << ' ' << p.y() << ' ' << p.z();
-      if (normals) out << ' ' << cloud.normals[i].x() << ' ' << cloud.normals[i].y() << ' ' << cloud.normals[i].z();
-      if (colors) out << ' ' << int(cloud.colors[i][0]) << ' ' << int(cloud.colors[i][1]) << ' ' << int(cloud.colors[i][2]);
-      for (const auto* f : fields) {
-        const bool is_float = f->type == PlyType::kFloat32 || f->type == PlyType::kFloat64;
-        if (is_float) out << ' ' << f->values[i];
-        else out << ' ' << static_cast<long long>(f->values[i]);
-      }
-      out << '\n';
-    }
-    return;
-  }
-  const bool swap = format == PlyFormat::kBinaryBigEndian;
-  std::size_t record = 12 + (normals ? 12 : 0) + (colors ? 3 : 0);
-  for (const auto* f : fields) record += static_cast<std::size_t>(PlyTypeSize(f->type));
-  const std::size_t block = std::max<std::size_t>(1, (4u << 20) / record);
-  std::vector<char> buf(block * record);
-  for (std::size_t first = 0; first < n; first += block) {
-    const std::size_t m = std::min(block, n - first);
-    char* p = buf.data();
-    for (std::size_t i = first; i < first + m; ++i) {
-      if (!swap) {
-        std::memcpy(p, cloud.positions[i].data(), 12);
-        p += 12;
-        if (normals) { std::memcpy(p, cloud.normals[i].data(), 12); p += 12; }
-      } else {
-        for (int k = 0; k < 3; ++k) PutValue(p, cloud.positions[i][k], true);
-        if (normals) for (int k = 0; k < 3; ++k) PutValue(p, cloud.normals[i][k], true);
-      }
-      if (colors) { std::memcpy(p, cloud.colors[i].data(), 3); p += 3; }
-      for (const auto* f : fields) PutAs(p, f->type, f->values[i], swap);
-    }
-    out.write(buf.data(), static_cast<std::streamsize>(m * record));
-  }
-}
-
-void WritePly(const PointCloud& cloud, const std::filesystem::path& path, PlyFormat format) {
-  WriteFileAtomically(path, [&](std::ofstream& out) { WritePly(cloud, out, format); }, true);
 }
 
 }  // namespace metricsfm
