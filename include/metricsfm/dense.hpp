@@ -101,6 +101,7 @@ struct MvsOptions {
   double plane_close = 0.15;            // gaps in a plane's occupancy closed up to this, same unit
   int plane_ransac_iterations = 400;
   bool plane_manhattan_walls = true;    // walls from a Manhattan layout instead of RANSAC
+  bool plane_inner_walls = true;        // with it, faces inside those walls (an L-shaped room's inner corner)
   double plane_max_incidence_deg = 80;  // rays this oblique to a plane get no depth from it
   double plane_free_space = 0.02;       // relative depth by which a source seeing behind vetoes
   double plane_uniform_std = 0.01;      // window std (grey 0..1) below which brightness is compared

@@ -19,17 +19,6 @@
 namespace metricsfm::dense {
 namespace {
 
-// The frame the Manhattan walls are placed in: up, the two wall axes, the room's height range
-// (floor to the 99.5 % height) and the lengths that scale with the scene.
-struct WallFrame {
-  Eigen::Vector3f up = Eigen::Vector3f::Zero(), a0 = Eigen::Vector3f::Zero(), a1 = Eigen::Vector3f::Zero();
-  float h_lo = 0, h_hi = 0;
-  float thr = 0, cell = 0, skirting = 0;
-  float cos15 = 0;
-  // Skirting boards stand proud of the wall along its foot: points that low are left out.
-  bool AboveSkirting(const ScenePoint& p) const { return up.dot(p.X) - h_lo > skirting; }
-};
-
 // The q-quantile of all points' coordinates along `axis`.
 float Percentile(const std::vector<ScenePoint>& pts, const Eigen::Vector3f& axis, double q) {
   std::vector<float> c;
@@ -282,9 +271,10 @@ std::size_t WallSupport(const std::vector<ScenePoint>& pts, const std::vector<Sc
 // furniture set at an angle holds most of those points (a plain wall's own are few and their
 // normals noise), that yaw is the furniture's; the smallest rectangle holding the room's points
 // (walls bound what is seen) gives a second yaw, and the walls holding more points win. The
-// rectangle alone would turn a corner seen from inside (two walls: an L) to its diagonal.
+// rectangle alone would turn a corner seen from inside (two walls: an L) to its diagonal. The
+// walls inside the four (InnerWalls) follow.
 std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const std::vector<Eigen::Vector3f>& centers,
-                                       const ScenePlane& floor, float thr, float cell, float skirting) {
+                                       const ScenePlane& floor, float thr, float cell, float skirting, bool inner_walls) {
   const Eigen::Vector3f up = floor.n;
   const Eigen::Vector3f e1 = up.unitOrthogonal(), e2 = up.cross(e1);
   const float sin15 = std::sin(15.0f * float(M_PI) / 180.0f), cos15 = std::cos(15.0f * float(M_PI) / 180.0f);
@@ -298,14 +288,20 @@ std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const
   f.cell = cell;
   f.skirting = skirting;
   f.cos15 = cos15;
-  const float yaw = SharpestYaw(pts, up, e1, e2, *normals_yaw, thr, sin15);
+  float yaw = SharpestYaw(pts, up, e1, e2, *normals_yaw, thr, sin15);
   std::vector<ScenePlane> walls = WallsAtYaw(pts, centers, yaw, e1, e2, f);
   const std::vector<Eigen::Vector2f> xy = PlanPositions(pts, f, e1, e2);
-  if (xy.size() < 1000) return walls;
-  const float area_yaw = MinimumAreaYaw(xy);
-  if (YawDifference(yaw, area_yaw) < 3.0f * float(M_PI) / 180.0f) return walls;
-  std::vector<ScenePlane> other = WallsAtYaw(pts, centers, SharpestYaw(pts, up, e1, e2, area_yaw, thr, sin15), e1, e2, f);
-  return WallSupport(pts, other, f) > WallSupport(pts, walls, f) ? other : walls;
+  const float area_yaw = xy.size() < 1000 ? yaw : MinimumAreaYaw(xy);
+  if (YawDifference(yaw, area_yaw) >= 3.0f * float(M_PI) / 180.0f) {
+    const float other_yaw = SharpestYaw(pts, up, e1, e2, area_yaw, thr, sin15);
+    std::vector<ScenePlane> other = WallsAtYaw(pts, centers, other_yaw, e1, e2, f);
+    if (WallSupport(pts, other, f) > WallSupport(pts, walls, f)) walls.swap(other), yaw = other_yaw;
+  }
+  if (!inner_walls) return walls;
+  f.a0 = std::cos(yaw) * e1 + std::sin(yaw) * e2;
+  f.a1 = f.up.cross(f.a0);
+  for (auto& w : InnerWalls(pts, f, walls)) walls.push_back(std::move(w));
+  return walls;
 }
 
 }  // namespace metricsfm::dense

@@ -43,6 +43,7 @@ OptionList MvsOptions::ToList() const {
   l.Add("plane_fit_max_cost", plane_fit_max_cost).Add("plane_inlier_distance", plane_inlier_distance);
   l.Add("plane_max_normal_deg", plane_max_normal_deg).Add("plane_cell", plane_cell).Add("plane_close", plane_close);
   l.Add("plane_ransac_iterations", plane_ransac_iterations).Add("plane_manhattan_walls", plane_manhattan_walls);
+  l.Add("plane_inner_walls", plane_inner_walls);
   l.Add("plane_max_incidence_deg", plane_max_incidence_deg).Add("plane_free_space", plane_free_space);
   l.Add("plane_uniform_std", plane_uniform_std).Add("plane_max_brightness_difference", plane_max_brightness_difference);
   l.Add("plane_min_ncc", plane_min_ncc).Add("plane_min_views", plane_min_views);

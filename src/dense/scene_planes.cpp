@@ -13,7 +13,9 @@
 // in manhattan_walls.cpp): vertical, at the yaw where the precise vertical points pile up
 // sharpest (unless furniture set at an angle owns those: then the smallest rectangle's), each
 // at the outermost level beyond the cameras whose precise inward-facing points
-// cover at least half as much of the wall as the best level does. RANSAC's own walls were a
+// cover at least half as much of the wall as the best level does; the faces standing inside
+// them (an L-shaped room's inner corner, a tall cupboard) where the floor ends along a level
+// that facing points pile up at (InnerWalls in inner_walls.cpp). RANSAC's own walls were a
 // degree off, pulled by the furniture that stands against them and by the walls' noisy depths.
 #include <algorithm>
 #include <cmath>
@@ -219,7 +221,8 @@ void UseManhattanWalls(const std::vector<View>& views, const std::vector<ScenePo
   std::vector<ScenePlane> kept;
   for (auto& p : planes)
     if (std::abs(p.n.dot(floor.n)) > cos15) kept.push_back(std::move(p));  // horizontal ones
-  for (auto& w : ManhattanWalls(pts, centers, floor, thr, float(opt.plane_cell) * scale, 0.06f * scale)) kept.push_back(std::move(w));
+  const float cell = float(opt.plane_cell) * scale;
+  for (auto& w : ManhattanWalls(pts, centers, floor, thr, cell, 0.06f * scale, opt.plane_inner_walls)) kept.push_back(std::move(w));
   planes.swap(kept);
 }
 
