@@ -9,26 +9,18 @@
 #include <cstdint>
 #include <vector>
 
-#include "scene_planes_internal.hpp"
+#include "scene_points_fixture.hpp"
 
 using metricsfm::dense::ManhattanWalls;
 using metricsfm::dense::ScenePlane;
 using metricsfm::dense::ScenePoint;
+using metricsfm::dense::test::Floor;
+using metricsfm::dense::test::kHeight;
+using metricsfm::dense::test::kRoomX;
+using metricsfm::dense::test::kRoomY;
+using metricsfm::dense::test::Uniform;
 
 namespace {
-
-constexpr float kRoomX = 5.0f, kRoomY = 4.0f, kHeight = 2.5f;
-
-// Reproducible uniform numbers in [0, 1) (SplitMix64 over a counter).
-struct Uniform {
-  std::uint64_t n = 0;
-  float operator()() {
-    std::uint64_t z = (n += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return float((z ^ (z >> 31)) >> 40) / float(1ull << 24);
-  }
-};
 
 // Floor points over the room except where `hidden` says something stands on it.
 template <class Hidden>
@@ -67,13 +59,6 @@ std::vector<Eigen::Vector3f> Cameras(float x0, float x1, float y0, float y1) {
   std::vector<Eigen::Vector3f> c;
   for (int k = 0; k < 12; ++k) c.emplace_back(x0 + (x1 - x0) * float(k % 4) / 3, y0 + (y1 - y0) * float(k / 4) / 2, 1.4f);
   return c;
-}
-
-ScenePlane Floor() {
-  ScenePlane f;
-  f.n = Eigen::Vector3f::UnitZ();
-  f.d = 0;
-  return f;
 }
 
 // The walls facing `n` (within 5 degrees).

@@ -8,26 +8,18 @@
 #include <cstdint>
 #include <vector>
 
-#include "scene_planes_internal.hpp"
+#include "scene_points_fixture.hpp"
 
 using metricsfm::dense::ManhattanWalls;
 using metricsfm::dense::ScenePlane;
 using metricsfm::dense::ScenePoint;
+using metricsfm::dense::test::Floor;
+using metricsfm::dense::test::kHeight;
+using metricsfm::dense::test::kRoomX;
+using metricsfm::dense::test::kRoomY;
+using metricsfm::dense::test::Uniform;
 
 namespace {
-
-constexpr float kRoomX = 5.0f, kRoomY = 4.0f, kHeight = 2.5f;
-
-// Reproducible uniform numbers in [0, 1) (SplitMix64 over a counter).
-struct Uniform {
-  std::uint64_t n = 0;
-  float operator()() {
-    std::uint64_t z = (n += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return float((z ^ (z >> 31)) >> 40) / float(1ull << 24);
-  }
-};
 
 Eigen::Vector3f Yawed(float yaw, float x, float y, float z) {
   return {std::cos(yaw) * x - std::sin(yaw) * y, std::sin(yaw) * x + std::cos(yaw) * y, z};
@@ -83,13 +75,6 @@ std::vector<ScenePoint> RoomWithAngledFurniture() {
   AddTexturedBox({2.2f, 1.6f, 0}, yaw, 1.2f, 0.35f, 0.75f, 2500, u, pts);
   AddTexturedBox({3.3f, 2.9f, 0}, yaw, 0.6f, 0.2f, 1.8f, 2500, u, pts);
   return pts;
-}
-
-ScenePlane Floor() {
-  ScenePlane f;
-  f.n = Eigen::Vector3f::UnitZ();
-  f.d = 0;
-  return f;
 }
 
 }  // namespace
