@@ -7,9 +7,10 @@
 # Each room is measured twice: from its photos (the walk, `run`) and from its camera-less laser
 # scan (`scale --cloud scene/scan.ply`, then `measure`): the walks never see the ceiling, the scan
 # does, so the ceiling's height is scored on the scans.
-# SHAPE l makes every room an L (`synth --room-shape l`: a full-height block in one corner); the
-# outline is then scored too: its number of sides against the truth's, and each side's length
-# (both sorted) against the true side's.
+# SHAPE l makes every room an L (`synth --room-shape l`: a full-height block in one corner), SHAPE
+# chamfer cuts one corner off with a wall across it (`--room-shape chamfer`); the outline is scored
+# too: its number of sides against the truth's, and each side's length (both sorted) against the
+# true side's.
 # Usage: bench/measure_synth.sh [ROOMS=10] [FIRST=1] [OUT=bench/out/measure] [SHAPE=rectangle]
 set -euo pipefail
 cd "$(dirname "$0")/.."

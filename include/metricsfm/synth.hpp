@@ -75,8 +75,10 @@ RoomKind ParseRoomKind(const std::string& name);  // kUsage naming --room-kind f
 
 // The floor's shape: the rectangle, or an L (a full-height block in one corner, the room's own
 // walls round it: a chimney breast, a bathroom built into a bedroom's corner).
-enum class RoomShape { kRectangle, kL };
-const char* RoomShapeName(RoomShape s);          // "rectangle", "l"
+// kChamfer: one corner cut off by a full-height wall at an angle to both axes (a bay, a chimney
+// breast set across a corner), the walls a rectilinear outline cannot follow.
+enum class RoomShape { kRectangle, kL, kChamfer };
+const char* RoomShapeName(RoomShape s);          // "rectangle", "l", "chamfer"
 RoomShape ParseRoomShape(const std::string& name);  // kUsage naming --room-shape for an unknown name
 
 struct SynthConfig {
@@ -153,8 +155,9 @@ struct SynthScene {
   double width = 0, depth = 0, ceiling = 0;  // room spans [0, width] x [0, depth] x [0, ceiling]
   std::vector<Material> materials;
   int floor_material = 0, wall_material[4] = {0, 0, 0, 0}, ceiling_material = 0;
-  std::vector<Eigen::Vector2d> outline;  // the floor polygon, counter-clockwise (the rectangle, or an L)
-  int corner_block = -1;                 // the box that makes the room an L (a part of the room: no object), or -1
+  std::vector<Eigen::Vector2d> outline;  // the floor polygon, counter-clockwise (the rectangle, an L, a chamfered rectangle)
+  int corner_block = -1;                 // the box that makes the room an L or cuts its corner (a part of the
+                                         // room: no object; yawed for a chamfer), or -1
   std::vector<Box> boxes;
   std::vector<SceneObject> objects;
   Camera camera;

@@ -35,7 +35,7 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
   cmd->add_option("--room-max", o->room_max, "Largest room width/depth, metres")->check(CLI::Range(2.0, 30.0));
   cmd->add_option("--room-kind", o->room_kind,
                   "Furnishing: mixed, office, meeting, kitchen_diner, living, bedroom, sparse, cluttered, nonstandard");
-  cmd->add_option("--room-shape", o->room_shape, "Floor shape: rectangle or l (a full-height block in one corner)");
+  cmd->add_option("--room-shape", o->room_shape, "Floor shape: rectangle, l (a full-height block in one corner) or chamfer (a corner cut off by a wall across it)");
   cmd->add_flag("--exact-heights", o->exact, "Every furniture class exactly at its mean height");
   cmd->add_flag("--no-distractors", o->no_distractors, "No shelves, cabinets, clutter or windows");
   cmd->callback([o, images, &g] {

@@ -46,12 +46,19 @@ Loop WalkLoop(const SynthScene& s) {
   return {{s.width / 2, s.depth / 2}, {s.width / 2 - inset_x, s.depth / 2 - inset_y}};
 }
 
-constexpr double kBlockClearance = 0.6;  // metres between a camera and the L's corner block
+constexpr double kBlockClearance = 0.6;  // metres between a camera and the corner block
 
 // Whether p stands in the corner block (grown by the clearance), and if so the nearest place beside it.
 bool InBlock(const SynthScene& s, const Vector2d& p, Vector2d* moved = nullptr) {
   if (s.corner_block < 0) return false;
   const Box& b = s.boxes[static_cast<std::size_t>(s.corner_block)];
+  if (b.yaw != 0) {  // a chamfer's block: out through its one face towards the room (local +y)
+    const Vector2d n(-std::sin(b.yaw), std::cos(b.yaw));
+    const double gap = n.dot(p - b.center.head<2>()) - b.half.y() - kBlockClearance;
+    if (gap >= 0) return false;
+    if (moved) *moved = p - gap * n;
+    return true;
+  }
   const Vector2d lo = b.center.head<2>() - b.half.head<2>() - Vector2d::Constant(kBlockClearance);
   const Vector2d hi = b.center.head<2>() + b.half.head<2>() + Vector2d::Constant(kBlockClearance);
   if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) return false;

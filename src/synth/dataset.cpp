@@ -61,12 +61,19 @@ const char* RoomKindName(RoomKind k) {
   return "?";
 }
 
-const char* RoomShapeName(RoomShape s) { return s == RoomShape::kL ? "l" : "rectangle"; }
+const char* RoomShapeName(RoomShape s) {
+  switch (s) {
+    case RoomShape::kL: return "l";
+    case RoomShape::kChamfer: return "chamfer";
+    case RoomShape::kRectangle: break;
+  }
+  return "rectangle";
+}
 
 RoomShape ParseRoomShape(const std::string& name) {
-  for (RoomShape s : {RoomShape::kRectangle, RoomShape::kL})
+  for (RoomShape s : {RoomShape::kRectangle, RoomShape::kL, RoomShape::kChamfer})
     if (name == RoomShapeName(s)) return s;
-  throw Error(ErrorKind::kUsage, "--room-shape: unknown shape \"" + name + "\" (one of rectangle, l)");
+  throw Error(ErrorKind::kUsage, "--room-shape: unknown shape \"" + name + "\" (one of rectangle, l, chamfer)");
 }
 
 RoomKind ParseRoomKind(const std::string& name) {

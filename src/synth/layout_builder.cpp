@@ -103,7 +103,12 @@ bool LayoutBuilder::ReserveWall(int w, double a, double b, double top) {
 void LayoutBuilder::Shape() {
   const double W = s_.width, D = s_.depth;
   s_.outline = {{0, 0}, {W, 0}, {W, D}, {0, D}};
-  if (cfg_.room_shape != RoomShape::kL) return;
+  if (cfg_.room_shape == RoomShape::kL) LCorner();
+  if (cfg_.room_shape == RoomShape::kChamfer) ChamferCorner();
+}
+
+void LayoutBuilder::LCorner() {
+  const double W = s_.width, D = s_.depth;
   const int corner = rng_.UniformInt(0, 3);
   const double bw = std::max(1.1, rng_.Uniform(0.3, 0.45) * W), bd = std::max(1.1, rng_.Uniform(0.3, 0.45) * D);
   const double x0 = corner == 1 || corner == 2 ? W - bw : 0, y0 = corner >= 2 ? D - bd : 0;
@@ -133,6 +138,43 @@ void LayoutBuilder::Shape() {
     outline.push_back(in[k]);
     outline.push_back(inner[k]);
     outline.push_back(out[k]);
+  }
+  s_.outline = outline;
+}
+
+void LayoutBuilder::ChamferCorner() {
+  const int corner = rng_.UniformInt(0, 3);
+  const double leg_x = rng_.Uniform(0.8, std::max(0.8, std::min(1.8, 0.4 * s_.width)));
+  const double leg_y = rng_.Uniform(0.8, std::max(0.8, std::min(1.8, 0.4 * s_.depth)));
+  // Wall k runs from corner k to corner k + 1 (counter-clockwise); the cut's ends lie on the wall
+  // coming in and the wall going out, and the room is on the left of the face between them.
+  const std::size_t k = static_cast<std::size_t>(corner);
+  const Vector2d c = s_.outline[k], prev = s_.outline[(k + 3) % 4], next = s_.outline[(k + 1) % 4];
+  auto leg = [&](const Vector2d& to) { return std::abs(to.x() - c.x()) > 1e-9 ? leg_x : leg_y; };
+  const Vector2d from = c + leg(prev) * (prev - c).normalized(), to = c + leg(next) * (next - c).normalized();
+  const Vector2d t = (to - from).normalized(), n(-t.y(), t.x());
+  const double length = (to - from).norm(), depth = std::abs(n.dot(c - from)) + 0.3;
+  // The block reaches past the cut's ends and behind the corner, into the walls: only its face shows.
+  Box block;
+  const Vector2d centre = 0.5 * (from + to) - 0.5 * depth * n;
+  block.center = Vector3d(centre.x(), centre.y(), s_.ceiling / 2);
+  block.half = Vector3d(length / 2 + 0.4, depth / 2, s_.ceiling / 2);
+  block.yaw = std::atan2(t.y(), t.x());
+  block.material = s_.wall_material[k];
+  s_.boxes.push_back(block);
+  s_.corner_block = static_cast<int>(s_.boxes.size()) - 1;
+  used_.push_back({centre, block.half.head<2>(), block.yaw});
+  const int in_wall = (corner + 3) % 4;
+  wall_used_.push_back({in_wall, WallLength(in_wall) - leg(prev) - 0.1, WallLength(in_wall), 0, s_.ceiling, false});
+  wall_used_.push_back({corner, 0, leg(next) + 0.1, 0, s_.ceiling, false});
+  std::vector<Vector2d> outline;
+  for (std::size_t j = 0; j < 4; ++j) {
+    if (j != k) {
+      outline.push_back(s_.outline[j]);
+      continue;
+    }
+    outline.push_back(from);
+    outline.push_back(to);
   }
   s_.outline = outline;
 }
@@ -233,6 +275,13 @@ void LayoutBuilder::WallDetails() {
 void LayoutBuilder::BlockSkirting(int board, double h) {
   if (s_.corner_block < 0) return;
   const Box& b = s_.boxes[static_cast<std::size_t>(s_.corner_block)];
+  if (b.yaw != 0) {  // a chamfer: its one face towards the room (local +y), between the outer walls
+    const Vector2d t(std::cos(b.yaw), std::sin(b.yaw)), n(-t.y(), t.x());
+    const double length = 2 * (b.half.x() - 0.4);
+    Begin(FurnitureClass::kClutter, b.center.head<2>() + b.half.y() * n, b.yaw, h);
+    Part({-length / 2 + 0.015, 0.0, 0}, {length / 2 - 0.015, 0.015, h}, board);
+    return;
+  }
   const Vector2d lo = b.center.head<2>() - b.half.head<2>(), hi = b.center.head<2>() + b.half.head<2>();
   const bool at_x0 = lo.x() <= 1e-9, at_y0 = lo.y() <= 1e-9;
   const double x = at_x0 ? hi.x() : lo.x(), y = at_y0 ? hi.y() : lo.y();

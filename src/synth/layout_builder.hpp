@@ -43,6 +43,10 @@ class LayoutBuilder {
   // The room's outline, and for an L the full-height block in one corner that makes it one: a part
   // of the room (wall material, no object), whose two faces are walls, and which nothing may stand in.
   void Shape();
+  void LCorner();
+  // A full-height block yawed across one corner: its face is a wall at an angle to both axes, from
+  // 0.8-1.8 m along the wall coming in to 0.8-1.8 m along the one going out.
+  void ChamferCorner();
   // Door leaf on wall w; the door opens into the room, so the floor in front stays free.
   bool Door(int w);
   bool Window(int w);
@@ -85,7 +89,7 @@ class LayoutBuilder {
   bool ReserveWall(int w, double a, double b, double top);
   // A free stretch of some wall for a w x d box up to `top`, reserved: its centre and yaw.
   bool ReserveAgainstWall(double w, double d, double top, Vector2d& c, double& yaw);
-  // The L's corner block gets the skirting of the walls it is part of, along its two faces.
+  // The corner block gets the skirting of the walls it is part of, along its faces towards the room.
   void BlockSkirting(int board, double h);
 
   // --- Furniture pieces (furniture.cpp). ---

@@ -169,6 +169,55 @@ TEST(Synth, AnLShapedRoomIsTheRectangleLessAFullHeightCornerBlock) {
   EXPECT_THROW(ParseRoomShape("round"), Error);
 }
 
+TEST(Synth, AChamferedRoomIsTheRectangleLessACornerCutAcrossIt) {
+  int corners_seen[4] = {0, 0, 0, 0};
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    SynthConfig cfg = SynthPreset("default");
+    cfg.seed = seed;
+    cfg.room_shape = RoomShape::kChamfer;
+    if (seed % 2 == 0) cfg.path = CapturePath::kCollection;
+    const SynthScene s = GenerateScene(cfg);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ASSERT_GE(s.corner_block, 0);
+    const Box& block = s.boxes[static_cast<std::size_t>(s.corner_block)];
+    EXPECT_NEAR(block.center.z() - block.half.z(), 0, 1e-9);
+    EXPECT_NEAR(block.center.z() + block.half.z(), s.ceiling, 1e-9);
+    // Five corners, counter-clockwise; the cut is the side off both axes, on the block's face
+    // towards the room, 0.8-1.8 m along each wall from the corner it replaces.
+    ASSERT_EQ(s.outline.size(), 5u);
+    const Eigen::Vector2d n(-std::sin(block.yaw), std::cos(block.yaw));
+    const double face = n.dot(block.center.head<2>()) + block.half.y();
+    double twice = 0, cut_area = -1;
+    for (std::size_t k = 0; k < 5; ++k) {
+      const Eigen::Vector2d &p = s.outline[k], &q = s.outline[(k + 1) % 5];
+      twice += p.x() * q.y() - q.x() * p.y();
+      if (std::abs(p.x() - q.x()) < 1e-9 || std::abs(p.y() - q.y()) < 1e-9) continue;
+      EXPECT_LT(cut_area, 0) << "one side across a corner";
+      EXPECT_NEAR(n.dot(p), face, 1e-9);
+      EXPECT_NEAR(n.dot(q), face, 1e-9);
+      const double legs[2] = {std::abs(q.x() - p.x()), std::abs(q.y() - p.y())};
+      for (double leg : legs) {
+        EXPECT_GE(leg, 0.8 - 1e-9);
+        EXPECT_LE(leg, 1.8 + 1e-9);
+      }
+      cut_area = legs[0] * legs[1] / 2;
+      const Eigen::Vector2d corner(p.x() == 0 || q.x() == 0 ? 0 : s.width, p.y() == 0 || q.y() == 0 ? 0 : s.depth);
+      EXPECT_LT(n.dot(corner), face) << "the corner lies behind the face";
+      ++corners_seen[corner.x() == 0 ? (corner.y() == 0 ? 0 : 3) : (corner.y() == 0 ? 1 : 2)];
+    }
+    EXPECT_NEAR(twice / 2, s.width * s.depth - cut_area, 1e-9);
+    // Nothing but its skirting stands at it, and no camera within half a metre of it.
+    for (const auto& o : s.objects)
+      for (int b : o.boxes) {
+        const Box& part = s.boxes[static_cast<std::size_t>(b)];
+        EXPECT_GT(n.dot(part.center.head<2>()), face) << FurnitureClassName(o.cls) << " behind the cut";
+      }
+    for (const auto& p : s.poses) EXPECT_GT(n.dot(p.center.head<2>()) - face, 0.5) << p.name;
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_GT(corners_seen[k], 0) << "corner " << k;
+  EXPECT_STREQ(RoomShapeName(ParseRoomShape("chamfer")), "chamfer");
+}
+
 TEST(Synth, RoomKindsFurnishAsNamed) {
   // Counts of each class over 6 seeds per kind: what the scale corpus relies on each kind to hold.
   auto count = [](RoomKind kind, std::uint64_t seed) {
