@@ -1,4 +1,5 @@
-// Internal to src/measure: the floor outline as a rectilinear polygon in the room's axes.
+// Internal to src/measure: the floor outline as a polygon in the room's axes, rectilinear but for
+// the walls at an angle to both.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,11 +16,18 @@ struct AxisWall {
   int id = -1;   // the caller's index
 };
 
+// A wall at an angle to both axes: the ends of its seen extent in (u, v).
+struct ObliqueWall {
+  Eigen::Vector2d from, to;
+  int id = -1;   // the caller's index
+};
+
 // What the outline is built from: the bounding rectangle (the two spans), the walls along the axes,
 // and the points that show where the room is (floor, ceiling, furniture; not the walls).
 struct OutlineInputs {
   double lo[2] = {0, 0}, hi[2] = {0, 0};  // the bounding rectangle along u and v
   std::vector<AxisWall> walls;
+  std::vector<ObliqueWall> oblique;
   std::vector<Eigen::Vector2d> evidence;  // (u, v)
   std::vector<Eigen::Vector2d> vertical;  // (u, v) of every vertical segment's points above the skirting:
                                           // a wall broken into fragments too short to fit still closes a side
@@ -35,5 +43,11 @@ struct OutlineSide {
 // fills (an L-shaped room, a room round a chimney breast or a lift shaft): counter-clockwise from
 // the corner (lo, lo) when it is in the room. The rectangle itself when no corner is closed off.
 std::vector<OutlineSide> RectilinearOutline(const OutlineInputs& in);
+
+// The outline less what each oblique wall closes off (oblique.cpp): along the wall's line, where
+// the outline's corners behind it form one run, the wall or vertical points on the line close 70 %
+// of the cut and nothing of the room fills the part behind. A side without a wall that a cut leaves
+// as a sliver is dropped (a wall not square to the others replaces the floor's extent there).
+void CutObliqueWalls(const OutlineInputs& in, std::vector<OutlineSide>& sides);
 
 }  // namespace metricsfm::measure_internal

@@ -3,8 +3,6 @@
 // each axis the bounding walls are the outermost ones that the floor reaches (a wall seen through
 // a doorway lies beyond the floor and is passed over). A side without a wall falls back on the
 // floor's extent, which only bounds the room from below.
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +11,7 @@
 #include "doors.hpp"
 #include "measure_internal.hpp"
 #include "outline.hpp"
+#include "walls.hpp"
 #include "metricsfm/error.hpp"
 #include "metricsfm/geometry/plane_analysis.hpp"
 #include "metricsfm/measure.hpp"
@@ -23,15 +22,10 @@ namespace {
 using measure_internal::Format;
 using measure_internal::kZ95;
 using measure_internal::Quantile;
-
-constexpr double kPi = 3.14159265358979323846;
+using measure_internal::FacesAlong;
+using measure_internal::kPi;
+using measure_internal::WallFit;
 constexpr double kAboveSkirting = 0.3;  // m: vertical points lower may be skirting, sockets, furniture feet
-
-struct WallFit {
-  int segment = -1;
-  Eigen::Vector2d normal, tangent, centre;
-  double rms = 0, t_lo = 0, t_hi = 0, weight = 0;
-};
 
 // The kStray-th smallest (or largest) value: the extreme of a cloud's points but for a few strays.
 constexpr std::size_t kStray = 20;
@@ -40,58 +34,6 @@ double Extreme(std::vector<double> v, bool largest) {
   const auto nth = largest ? v.end() - 1 - static_cast<std::ptrdiff_t>(k) : v.begin() + static_cast<std::ptrdiff_t>(k);
   std::nth_element(v.begin(), nth, v.end());
   return *nth;
-}
-
-std::optional<WallFit> FitWall(const std::vector<Eigen::Vector3d>& pts, int id, const MeasureOptions& o, double min_length) {
-  if (pts.size() < 20) return std::nullopt;
-  std::vector<double> z;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : pts) {
-    z.push_back(p.z());
-    mean += p.head<2>();
-  }
-  const double top = Quantile(z, 0.95);
-  if (top < o.min_wall_top_m || top - Quantile(z, 0.05) < o.min_wall_height_m) return std::nullopt;
-  mean /= static_cast<double>(pts.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const auto& p : pts) cov += (p.head<2>() - mean) * (p.head<2>() - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-  WallFit w;
-  w.segment = id;
-  w.normal = eig.eigenvectors().col(0);
-  w.tangent = eig.eigenvectors().col(1);
-  w.centre = mean;
-  std::vector<double> along;
-  double ss = 0;
-  for (const auto& p : pts) {
-    const Eigen::Vector2d d = p.head<2>() - mean;
-    ss += std::pow(w.normal.dot(d), 2);
-    along.push_back(w.tangent.dot(d));
-  }
-  w.rms = std::sqrt(ss / static_cast<double>(pts.size()));
-  w.t_lo = Quantile(along, 0.02);
-  w.t_hi = Quantile(along, 0.98);
-  if (w.t_hi - w.t_lo < min_length) return std::nullopt;
-  w.weight = (w.t_hi - w.t_lo) * static_cast<double>(pts.size());
-  return w;
-}
-
-// The room's first axis: walls' normals folded onto one quarter turn.
-double AxisAngle(const std::vector<WallFit>& walls) {
-  double s = 0, c = 0;
-  for (const auto& w : walls) {
-    const double phi = std::atan2(w.normal.y(), w.normal.x());
-    s += w.weight * std::sin(4 * phi);
-    c += w.weight * std::cos(4 * phi);
-  }
-  double theta = std::atan2(s, c) / 4;
-  if (theta < 0) theta += kPi / 2;
-  return theta;
-}
-
-// Whether a wall's normal lies within manhattan_tolerance_deg of `axis` (either way along it).
-bool FacesAlong(const WallFit& w, const Eigen::Vector2d& axis, const MeasureOptions& o) {
-  return std::abs(w.normal.dot(axis)) >= std::cos(o.manhattan_tolerance_deg * kPi / 180);
 }
 
 // The room along one axis: its two bounding walls where found, else the floor's extent.
@@ -245,7 +187,11 @@ measure_internal::OutlineInputs OutlineFrame(const Span& sa, const Span& sb, con
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const WallFit& w = walls[k];
     const int axis = FacesAlong(w, a, o) ? 0 : FacesAlong(w, b, o) ? 1 : -1;
-    if (axis < 0) continue;
+    if (axis < 0) {
+      const Eigen::Vector2d e0 = w.centre + w.t_lo * w.tangent, e1 = w.centre + w.t_hi * w.tangent;
+      in.oblique.push_back({{a.dot(e0), b.dot(e0)}, {a.dot(e1), b.dot(e1)}, static_cast<int>(k)});
+      continue;
+    }
     const Eigen::Vector2d& across = axis == 0 ? a : b;
     const Eigen::Vector2d& along = axis == 0 ? b : a;
     const double e0 = along.dot(w.centre + w.t_lo * w.tangent), e1 = along.dot(w.centre + w.t_hi * w.tangent);
@@ -265,7 +211,9 @@ void Outline(const Span& sa, const Span& sb, const Eigen::Vector2d& a, const Eig
              const std::vector<Eigen::Vector2d>& evidence, const std::vector<Eigen::Vector2d>& vertical, const MeasureOptions& o,
              RoomMeasurements& r) {
   if (sa.known && sb.known) {
-    const auto sides = measure_internal::RectilinearOutline(OutlineFrame(sa, sb, a, b, walls, evidence, vertical, o));
+    const measure_internal::OutlineInputs frame = OutlineFrame(sa, sb, a, b, walls, evidence, vertical, o);
+    auto sides = measure_internal::RectilinearOutline(frame);
+    measure_internal::CutObliqueWalls(frame, sides);
     r.outline_complete = true;
     for (const auto& s : sides) {
       const Eigen::Vector2d from = s.from.x() * a + s.from.y() * b, to = s.to.x() * a + s.to.y() * b;
@@ -297,8 +245,11 @@ void Outline(const Span& sa, const Span& sb, const Eigen::Vector2d& a, const Eig
 void AddWallViews(const RoomMeasurements& r, const Span& s, Measurement& m) {
   if (!s.low || !s.high) return;
   std::vector<double> fractions;
+  auto is = [](const WallMeasure& w, const WallFit& f) {  // a segment split at a crease has faces of other directions
+    return w.segment == f.segment && std::abs(w.normal.dot(f.normal)) > 0.9;
+  };
   for (const auto& w : r.walls)
-    if (w.segment == s.low->segment || w.segment == s.high->segment) fractions.push_back(w.seen_fraction * 100);
+    if (is(w, *s.low) || is(w, *s.high)) fractions.push_back(w.seen_fraction * 100);
   if (fractions.size() != 2) return;
   const bool both = fractions[0] >= 80 && fractions[1] >= 80;
   m.basis += Format(both ? ", seen over %.0f %% and %.0f %% of their length" :
@@ -335,19 +286,20 @@ RoomMeasurements MeasureRoom(const RoomInputs& in, const MeasureOptions& o) {
   }
   // Walls bound the room; shorter ones may still close off a corner of it (outline.cpp).
   std::vector<WallFit> walls, short_walls;
-  for (std::size_t s = 0; s < by_segment.size(); ++s) {
-    auto w = FitWall(by_segment[s], static_cast<int>(s), o, o.min_corner_wall_length_m);
-    if (w && w->t_hi - w->t_lo >= o.min_wall_length_m) {
-      walls.push_back(*w);
-      continue;
+  for (std::size_t s = 0; s < by_segment.size(); ++s)
+    for (const auto& face : measure_internal::SplitAtCreases(by_segment[s], o.manhattan_tolerance_deg)) {
+      auto w = measure_internal::FitWall(face, static_cast<int>(s), o, o.min_corner_wall_length_m);
+      if (w && w->t_hi - w->t_lo >= o.min_wall_length_m) {
+        walls.push_back(*w);
+        continue;
+      }
+      if (w) short_walls.push_back(*w);
+      for (const auto& p : face) content_xy.push_back(p.head<2>());  // furniture, as far as the spans go
     }
-    if (w) short_walls.push_back(*w);
-    for (const auto& p : by_segment[s]) content_xy.push_back(p.head<2>());  // furniture, as far as the spans go
-  }
   content_xy.insert(content_xy.end(), floor_xy.begin(), floor_xy.end());
 
   RoomMeasurements r;
-  const double theta = walls.empty() ? 0.0 : AxisAngle(walls);
+  const double theta = walls.empty() ? 0.0 : measure_internal::AxisAngle(walls, o.manhattan_tolerance_deg);
   r.axis_deg = theta * 180 / kPi;
   const Eigen::Vector2d a(std::cos(theta), std::sin(theta)), b(-std::sin(theta), std::cos(theta));
   std::vector<double> floor_a, floor_b, content_a, content_b;

@@ -1,5 +1,6 @@
 // Room measurements on generated rooms' scans, aligned and segmented by the production stages:
-// the rectangle and the L (a full-height block in one corner) against the generator's outline.
+// the rectangle, the L (a full-height block in one corner) and the chamfer (a wall across a corner)
+// against the generator's outline.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,9 +33,9 @@ std::vector<double> SideLengths(const std::vector<Eigen::Vector2d>& poly) {
 
 }  // namespace
 
-TEST(MeasureRoomScan, LShapedAndRectangularRoomsGiveTheirOwnOutlines) {
-  for (std::uint64_t seed : {2, 5, 9}) {
-    for (RoomShape shape : {RoomShape::kL, RoomShape::kRectangle}) {
+TEST(MeasureRoomScan, LShapedChamferedAndRectangularRoomsGiveTheirOwnOutlines) {
+  for (std::uint64_t seed : {2, 4, 5, 6, 9}) {  // 4 and 6: region growing runs round the chamfer's corner
+    for (RoomShape shape : {RoomShape::kL, RoomShape::kRectangle, RoomShape::kChamfer}) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " " + RoomShapeName(shape));
       SynthConfig cfg = SynthPreset("demo");
       cfg.seed = seed;
