@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
     m.plane_inlier_distance = get("plane_inlier_distance", m.plane_inlier_distance);
     m.plane_fit_max_cost = get("plane_fit_max_cost", m.plane_fit_max_cost);
     m.plane_manhattan_walls = get("plane_manhattan_walls", m.plane_manhattan_walls ? 1 : 0) != 0;
+    m.plane_inner_walls = get("plane_inner_walls", m.plane_inner_walls ? 1 : 0) != 0;
     m.plane_cell = get("plane_cell", m.plane_cell);
     m.plane_close = get("plane_close", m.plane_close);
     m.plane_max_normal_deg = get("plane_max_normal_deg", m.plane_max_normal_deg);
