@@ -139,7 +139,7 @@ Measurement CeilingHeight(const std::vector<double>& ceiling_z, const std::vecto
 // The area within the outline when walls bound every side. Each side's wall moves the area by its
 // length times the wall's own spread; a span whose floor overshoots its walls by that over the other span.
 Measurement FloorArea(const RoomMeasurements& r, const Span& a, const Span& b, const std::vector<Eigen::Vector2d>& floor_xy,
-                      double rel_sigma) {
+                      double rel_sigma, double tolerance_deg) {
   Measurement m;
   if (r.outline_complete) {
     double var = 0;
@@ -150,9 +150,14 @@ Measurement FloorArea(const RoomMeasurements& r, const Span& a, const Span& b, c
     const double rel = std::sqrt(std::pow(2 * rel_sigma, 2) + var / (m.value * m.value));
     m.lo95 = m.value * (1 - kZ95 * rel);
     m.hi95 = m.value * (1 + kZ95 * rel);
-    m.basis = r.outline.size() == 4 ? "the rectangle of the four bounding walls"
-                                    : "the outline of its " + std::to_string(r.outline.size()) +
-                                          " walls (corners of the bounding rectangle closed off by walls)";
+    const double theta = r.axis_deg * kPi / 180;
+    const auto oblique = std::count_if(r.walls.begin(), r.walls.end(), [&](const WallMeasure& w) {
+      return std::abs(std::remainder(std::atan2(w.normal.y(), w.normal.x()) - theta, kPi / 2)) > tolerance_deg * kPi / 180;
+    });
+    m.basis = r.outline.size() == 4 && oblique == 0
+                  ? "the rectangle of the four bounding walls"
+                  : "the outline of its " + std::to_string(r.outline.size()) + " walls (corners of the bounding rectangle closed off by walls" +
+                        (oblique > 0 ? ", " + std::to_string(oblique) + " of them at an angle to the room's axes)" : ")");
   } else if (floor_xy.size() >= 20) {
     m.value = geometry::ConvexHullArea(floor_xy);
     m.lo95 = m.value * (1 - kZ95 * 2 * rel_sigma);
@@ -325,7 +330,7 @@ RoomMeasurements MeasureRoom(const RoomInputs& in, const MeasureOptions& o) {
   r.width = a_shorter ? ma : mb;
   r.length = a_shorter ? mb : ma;
   r.ceiling_height = CeilingHeight(ceiling_z, floor_z, in.scale_rel_sigma);
-  r.floor_area = FloorArea(r, sa, sb, floor_xy, in.scale_rel_sigma);
+  r.floor_area = FloorArea(r, sa, sb, floor_xy, in.scale_rel_sigma, o.manhattan_tolerance_deg);
   r.doors = measure_internal::FindDoors(in, r.walls, o);
   if (walls.empty())
     r.warnings.push_back("no walls found (vertical segments reaching " +

@@ -64,6 +64,8 @@ TEST(MeasureOblique, ACornerCutOffAcrossItGivesAFiveSidedOutline) {
       ExpectCovers(r.width, 5.0, 0.03);
       ExpectCovers(r.length, 6.0, 0.03);
       ExpectCovers(r.floor_area, area, 0.3);
+      EXPECT_NE(r.floor_area.basis.find("5 walls"), std::string::npos) << r.floor_area.basis;
+      EXPECT_NE(r.floor_area.basis.find("1 of them at an angle"), std::string::npos) << r.floor_area.basis;
       EXPECT_NEAR(TwiceArea(r.outline) / 2, area, 0.3) << "counter-clockwise, the cut's triangle away";
       std::vector<double> lengths;
       for (const auto& w : r.walls) {
@@ -98,6 +100,7 @@ TEST(MeasureOblique, AWallNotSquareToTheOthersReplacesTheFloorsExtent) {
   EXPECT_TRUE(r.outline_complete);
   EXPECT_EQ(r.walls.size(), 4u);
   ExpectCovers(r.floor_area, (4.5 + 6.1) / 2 * 6, 0.4);
+  EXPECT_NE(r.floor_area.basis.find("1 of them at an angle"), std::string::npos) << r.floor_area.basis;
   EXPECT_NEAR(TwiceArea(r.outline) / 2, (4.5 + 6.1) / 2 * 6, 0.4);
 }
 
