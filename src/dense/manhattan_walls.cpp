@@ -292,10 +292,15 @@ std::vector<ScenePlane> ManhattanWalls(const std::vector<ScenePoint>& pts, const
   std::vector<ScenePlane> walls = WallsAtYaw(pts, centers, yaw, e1, e2, f);
   const std::vector<Eigen::Vector2f> xy = PlanPositions(pts, f, e1, e2);
   const float area_yaw = xy.size() < 1000 ? yaw : MinimumAreaYaw(xy);
-  if (YawDifference(yaw, area_yaw) >= 3.0f * float(M_PI) / 180.0f) {
-    const float other_yaw = SharpestYaw(pts, up, e1, e2, area_yaw, thr, sin15);
-    std::vector<ScenePlane> other = WallsAtYaw(pts, centers, other_yaw, e1, e2, f);
-    if (WallSupport(pts, other, f) > WallSupport(pts, walls, f)) walls.swap(other), yaw = other_yaw;
+  if (YawDifference(yaw, area_yaw) >= 0.5f * float(M_PI) / 180.0f) {
+    // The smallest rectangle's yaw as it is, and sharpened: sharpening from there can be drawn to
+    // furniture at a slight angle as it can from the normals (a room 2 degrees off its walls).
+    std::size_t support = WallSupport(pts, walls, f);
+    for (const float other_yaw : {area_yaw, SharpestYaw(pts, up, e1, e2, area_yaw, thr, sin15)}) {
+      std::vector<ScenePlane> other = WallsAtYaw(pts, centers, other_yaw, e1, e2, f);
+      const std::size_t other_support = WallSupport(pts, other, f);
+      if (other_support > support) walls.swap(other), yaw = other_yaw, support = other_support;
+    }
   }
   if (!inner_walls) return walls;
   f.a0 = std::cos(yaw) * e1 + std::sin(yaw) * e2;
