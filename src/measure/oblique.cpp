@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "metricsfm/geometry/plane_analysis.hpp"
 #include "outline.hpp"
 
 namespace metricsfm::measure_internal {
@@ -22,12 +23,6 @@ constexpr double kSliver = 1.0;       // m: a side without a wall that a cut lea
                                       // two walls whose lines meet this near it, is dropped
 
 double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-double Area(const std::vector<Eigen::Vector2d>& poly) {
-  double twice = 0;
-  for (std::size_t k = 0; k < poly.size(); ++k) twice += Cross(poly[k], poly[(k + 1) % poly.size()]);
-  return twice / 2;
-}
 
 bool Inside(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
   bool in = false;
@@ -108,7 +103,7 @@ double CutClosure(const OutlineInputs& in, const ObliqueWall& w, const Cut& cut,
 
 // Whether the region holds under kEmptyShare of the room's mean evidence density, away from its sides.
 bool RegionEmpty(const OutlineInputs& in, const std::vector<Eigen::Vector2d>& room, const Cut& cut) {
-  const double room_area = std::abs(Area(room)), area = std::abs(Area(cut.region));
+  const double room_area = std::abs(geometry::PolygonArea(room)), area = std::abs(geometry::PolygonArea(cut.region));
   std::size_t total = 0, inside = 0;
   double perimeter = 0;
   for (std::size_t k = 0; k < cut.region.size(); ++k) perimeter += (cut.region[(k + 1) % cut.region.size()] - cut.region[k]).norm();

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "expect_covers.hpp"
+#include "metricsfm/geometry/plane_analysis.hpp"
 #include "metricsfm/measure.hpp"
 #include "room_builder.hpp"
 
@@ -38,13 +39,6 @@ RoomBuilder ChamferedRoom(double yaw, bool ceiling, bool merged = false) {
   return b;
 }
 
-double TwiceArea(const std::vector<Eigen::Vector2d>& poly) {
-  double twice = 0;
-  for (std::size_t k = 0; k < poly.size(); ++k)
-    twice += poly[k].x() * poly[(k + 1) % poly.size()].y() - poly[(k + 1) % poly.size()].x() * poly[k].y();
-  return twice;
-}
-
 }  // namespace
 
 TEST(MeasureOblique, ACornerCutOffAcrossItGivesAFiveSidedOutline) {
@@ -66,7 +60,7 @@ TEST(MeasureOblique, ACornerCutOffAcrossItGivesAFiveSidedOutline) {
       ExpectCovers(r.floor_area, area, 0.3);
       EXPECT_NE(r.floor_area.basis.find("5 walls"), std::string::npos) << r.floor_area.basis;
       EXPECT_NE(r.floor_area.basis.find("1 of them at an angle"), std::string::npos) << r.floor_area.basis;
-      EXPECT_NEAR(TwiceArea(r.outline) / 2, area, 0.3) << "counter-clockwise, the cut's triangle away";
+      EXPECT_NEAR(geometry::PolygonArea(r.outline), area, 0.3) << "counter-clockwise, the cut's triangle away";
       std::vector<double> lengths;
       for (const auto& w : r.walls) {
         lengths.push_back(w.length);
@@ -101,7 +95,7 @@ TEST(MeasureOblique, AWallNotSquareToTheOthersReplacesTheFloorsExtent) {
   EXPECT_EQ(r.walls.size(), 4u);
   ExpectCovers(r.floor_area, (4.5 + 6.1) / 2 * 6, 0.4);
   EXPECT_NE(r.floor_area.basis.find("1 of them at an angle"), std::string::npos) << r.floor_area.basis;
-  EXPECT_NEAR(TwiceArea(r.outline) / 2, (4.5 + 6.1) / 2 * 6, 0.4);
+  EXPECT_NEAR(geometry::PolygonArea(r.outline), (4.5 + 6.1) / 2 * 6, 0.4);
 }
 
 TEST(MeasureOblique, TallThingsAtAnAngleWithTheRoomBehindThemCutNothing) {

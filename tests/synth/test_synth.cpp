@@ -8,6 +8,7 @@
 #include <set>
 
 #include "metricsfm/error.hpp"
+#include "metricsfm/geometry/plane_analysis.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
@@ -40,6 +41,15 @@ bool InsideBox(const Box& b, const Eigen::Vector3d& p, double eps) {
   const Eigen::Vector3d q = p - b.center;
   const Eigen::Vector3d l(c * q.x() + s * q.y(), -s * q.x() + c * q.y(), q.z());
   return (l.cwiseAbs() - b.half).maxCoeff() < -eps;
+}
+
+// A default-preset room of `shape`, the walk on odd seeds and the collection on even ones.
+SynthScene ShapedScene(std::uint64_t seed, RoomShape shape) {
+  SynthConfig cfg = SynthPreset("default");
+  cfg.seed = seed;
+  cfg.room_shape = shape;
+  if (seed % 2 == 0) cfg.path = CapturePath::kCollection;
+  return GenerateScene(cfg);
 }
 
 }  // namespace
@@ -125,11 +135,7 @@ TEST(Synth, LayoutInvariantsOverManySeeds) {
 TEST(Synth, AnLShapedRoomIsTheRectangleLessAFullHeightCornerBlock) {
   int corners_seen[4] = {0, 0, 0, 0};
   for (std::uint64_t seed = 1; seed <= 24; ++seed) {
-    SynthConfig cfg = SynthPreset("default");
-    cfg.seed = seed;
-    cfg.room_shape = RoomShape::kL;
-    if (seed % 2 == 0) cfg.path = CapturePath::kCollection;
-    const SynthScene s = GenerateScene(cfg);
+    const SynthScene s = ShapedScene(seed, RoomShape::kL);
     SCOPED_TRACE("seed " + std::to_string(seed));
     ASSERT_GE(s.corner_block, 0);
     const Box& block = s.boxes[static_cast<std::size_t>(s.corner_block)];
@@ -172,11 +178,7 @@ TEST(Synth, AnLShapedRoomIsTheRectangleLessAFullHeightCornerBlock) {
 TEST(Synth, AChamferedRoomIsTheRectangleLessACornerCutAcrossIt) {
   int corners_seen[4] = {0, 0, 0, 0};
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
-    SynthConfig cfg = SynthPreset("default");
-    cfg.seed = seed;
-    cfg.room_shape = RoomShape::kChamfer;
-    if (seed % 2 == 0) cfg.path = CapturePath::kCollection;
-    const SynthScene s = GenerateScene(cfg);
+    const SynthScene s = ShapedScene(seed, RoomShape::kChamfer);
     SCOPED_TRACE("seed " + std::to_string(seed));
     ASSERT_GE(s.corner_block, 0);
     const Box& block = s.boxes[static_cast<std::size_t>(s.corner_block)];
@@ -187,10 +189,9 @@ TEST(Synth, AChamferedRoomIsTheRectangleLessACornerCutAcrossIt) {
     ASSERT_EQ(s.outline.size(), 5u);
     const Eigen::Vector2d n(-std::sin(block.yaw), std::cos(block.yaw));
     const double face = n.dot(block.center.head<2>()) + block.half.y();
-    double twice = 0, cut_area = -1;
+    double cut_area = -1;
     for (std::size_t k = 0; k < 5; ++k) {
       const Eigen::Vector2d &p = s.outline[k], &q = s.outline[(k + 1) % 5];
-      twice += p.x() * q.y() - q.x() * p.y();
       if (std::abs(p.x() - q.x()) < 1e-9 || std::abs(p.y() - q.y()) < 1e-9) continue;
       EXPECT_LT(cut_area, 0) << "one side across a corner";
       EXPECT_NEAR(n.dot(p), face, 1e-9);
@@ -205,7 +206,7 @@ TEST(Synth, AChamferedRoomIsTheRectangleLessACornerCutAcrossIt) {
       EXPECT_LT(n.dot(corner), face) << "the corner lies behind the face";
       ++corners_seen[corner.x() == 0 ? (corner.y() == 0 ? 0 : 3) : (corner.y() == 0 ? 1 : 2)];
     }
-    EXPECT_NEAR(twice / 2, s.width * s.depth - cut_area, 1e-9);
+    EXPECT_NEAR(geometry::PolygonArea(s.outline), s.width * s.depth - cut_area, 1e-9);
     // Nothing but its skirting stands at it, and no camera within half a metre of it.
     for (const auto& o : s.objects)
       for (int b : o.boxes) {
