@@ -27,6 +27,9 @@ struct InputImage {
   std::filesystem::path path;   // absolute path
   int width = 0, height = 0;    // stored pixel size (before EXIF orientation)
   std::string make, model;      // EXIF camera make and model, empty when absent
+  // EXIF DateTimeOriginal with its sub-seconds, "YYYY:MM:DD HH:MM:SS.fff" (text order is time
+  // order), empty when absent: the capture order that pair selection may follow.
+  std::string capture_time;
   int orientation = 1;          // EXIF orientation tag (1 = upright), for the gravity prior
   double focal_px = 0;          // focal length prior in pixels
   bool focal_from_exif = false; // true when focal_px came from EXIF rather than the default

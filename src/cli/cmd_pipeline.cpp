@@ -20,6 +20,7 @@ struct ReconstructCommand {
   std::string matcher = MatcherKindName(SparseOptions{}.matcher);
   std::string matching_backend = MatchingBackendName(SparseOptions{}.matching_backend);
   std::string dense_backend = "auto";
+  bool sparse_only = false;  // reconstruct --sparse-only
 
   // The options with the global ones applied; checks them all before any stage runs.
   void Resolve(const GlobalOptions& g) {
@@ -49,8 +50,13 @@ void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
   images->excludes(video);
   cmd->add_flag("--recursive", o.ingest.recursive, "Look for images in subfolders too");
   cmd->add_flag("--force", o.force, "Redo stages whose outputs exist; replace a workspace of another scene");
-  cmd->add_option("--matcher", c.matcher, "Image pairs: auto, exhaustive or sequential (ordered captures)")
-      ->check(CLI::IsMember({"auto", "exhaustive", "sequential"}))
+  cmd->add_option("--matcher", c.matcher,
+                  "Image pairs: auto (exhaustive up to 80 photos, retrieval beyond, sequential for a video), exhaustive, "
+                  "sequential (ordered captures) or retrieval (each image with its most similar ones)")
+      ->check(CLI::IsMember({"auto", "exhaustive", "sequential", "retrieval"}))
+      ->capture_default_str();
+  cmd->add_option("--retrieval-neighbours", o.retrieval.neighbours,
+                  "Retrieval: each image is matched with this many most similar images (1 to 1000)")
       ->capture_default_str();
   cmd->add_option("--matching-backend", c.matching_backend, "ours (OpenCV FLANN + RANSAC) or colmap (its CPU matchers)")
       ->check(CLI::IsMember({"ours", "colmap"}))
@@ -80,6 +86,7 @@ void RunSparseAndDense(const ReconstructCommand& c, const GlobalOptions& g) {
   std::printf("sparse: %zu of %zu images registered, %zu points, mean reprojection error %.3f px -> %s\n", s.registered,
               s.images, s.points, s.mean_reprojection_error, ws.sparse_model().c_str());
   if (!skipped.empty()) std::printf("resumed: %s already done (use --force to redo)\n", skipped.c_str());
+  if (c.sparse_only) return;
 
   const DenseSummary d = RunDense(c.dense, ws);
   std::printf("dense: %zu fused points from %zu images (%s stereo, %.1f s) -> %s%s\n", d.fused_points, d.images,
@@ -121,6 +128,7 @@ void AddReconstruct(CLI::App& app, GlobalOptions& g) {
   auto* cmd = app.add_subcommand("reconstruct", "Photos or video to a sparse and dense model of arbitrary scale");
   auto rc = std::make_shared<ReconstructCommand>();
   AddInputFlags(cmd, *rc);
+  cmd->add_flag("--sparse-only", rc->sparse_only, "Stop after the sparse model (WS/sparse/0); dense can follow later");
   cmd->callback([rc, &g] {
     rc->Resolve(g);
     const WorkspaceLease lease(g.workspace);

@@ -3,6 +3,7 @@
 #include <exiv2/exiv2.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
@@ -52,10 +53,28 @@ std::string Text(const Exiv2::ExifData& exif, const char* key) {
   return s;
 }
 
+// "YYYY:MM:DD HH:MM:SS" and its sub-seconds as one sortable text; "" for a malformed stamp
+// (cameras write blanks or zeros when their clock was never set).
+std::string CaptureTime(const std::string& stamp, const std::string& subsec) {
+  static const char* kShape = "dddd:dd:dd dd:dd:dd";
+  if (stamp.size() < 19) return "";
+  for (int i = 0; i < 19; ++i)
+    if (kShape[i] == 'd' ? !std::isdigit(static_cast<unsigned char>(stamp[static_cast<std::size_t>(i)]))
+                         : stamp[static_cast<std::size_t>(i)] != kShape[i])
+      return "";
+  if (stamp.compare(0, 4, "0000") == 0) return "";
+  std::string digits;
+  for (char c : subsec)
+    if (std::isdigit(static_cast<unsigned char>(c)) && digits.size() < 3) digits += c;
+  digits.resize(3, '0');
+  return stamp.substr(0, 19) + "." + digits;
+}
+
 void ApplyExif(const Exiv2::ExifData& exif, InputImage& im) {
   if (exif.empty()) return;
   im.make = Text(exif, "Exif.Image.Make");
   im.model = Text(exif, "Exif.Image.Model");
+  im.capture_time = CaptureTime(Text(exif, "Exif.Photo.DateTimeOriginal"), Text(exif, "Exif.Photo.SubSecTimeOriginal"));
   const double orientation = Rational(exif, "Exif.Image.Orientation");
   if (orientation >= 1 && orientation <= 8) im.orientation = static_cast<int>(orientation);
   ExifFocal f;

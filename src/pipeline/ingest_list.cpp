@@ -16,7 +16,8 @@ void WriteIngestList(const fs::path& file, const IngestResult& in, const fs::pat
   for (const auto& im : in.images)
     j["images"].push_back({{"name", im.name}, {"file", im.file}, {"width", im.width}, {"height", im.height}, {"camera", im.camera},
                            {"make", im.make}, {"model", im.model}, {"orientation", im.orientation},
-                           {"focal_px", im.focal_px}, {"focal_from_exif", im.focal_from_exif}});
+                           {"focal_px", im.focal_px}, {"focal_from_exif", im.focal_from_exif},
+                           {"capture_time", im.capture_time}});
   j["cameras"] = ordered_json::array();
   for (const auto& c : in.cameras)
     j["cameras"].push_back({{"id", c.id}, {"make", c.make}, {"model", c.model}, {"width", c.camera.width},

@@ -95,7 +95,8 @@ MatcherKind ParseMatcherKind(const std::string& name, const std::string& flag) {
   if (name == "auto") return MatcherKind::kAuto;
   if (name == "exhaustive") return MatcherKind::kExhaustive;
   if (name == "sequential") return MatcherKind::kSequential;
-  throw Error(ErrorKind::kUsage, flag + " must be auto, exhaustive or sequential (got '" + name + "')");
+  if (name == "retrieval") return MatcherKind::kRetrieval;
+  throw Error(ErrorKind::kUsage, flag + " must be auto, exhaustive, sequential or retrieval (got '" + name + "')");
 }
 
 MatchingBackend ParseMatchingBackend(const std::string& name, const std::string& flag) {
@@ -105,20 +106,33 @@ MatchingBackend ParseMatchingBackend(const std::string& name, const std::string&
 }
 
 const char* MatcherKindName(MatcherKind kind) {
-  return kind == MatcherKind::kExhaustive ? "exhaustive" : kind == MatcherKind::kSequential ? "sequential" : "auto";
+  switch (kind) {
+    case MatcherKind::kExhaustive: return "exhaustive";
+    case MatcherKind::kSequential: return "sequential";
+    case MatcherKind::kRetrieval: return "retrieval";
+    case MatcherKind::kAuto: break;
+  }
+  return "auto";
 }
 
 const char* MatchingBackendName(MatchingBackend backend) { return backend == MatchingBackend::kColmap ? "colmap" : "ours"; }
 
+// What `auto` means for this input: every pair of a small collection, a video's order, and
+// retrieval for a large collection of photos, whose file order says nothing.
+MatcherKind ResolveMatcher(const SparseOptions& opt, std::size_t images) {
+  if (opt.matcher != MatcherKind::kAuto) return opt.matcher;
+  if (!opt.video.empty()) return MatcherKind::kSequential;
+  return images <= opt.exhaustive_limit ? MatcherKind::kExhaustive : MatcherKind::kRetrieval;
+}
+
 std::string RunMatching(SparseRun& run, const IngestResult& in, const std::string& fp_features) {
   const SparseOptions& opt = run.opt;
-  MatcherKind kind = opt.matcher;
-  if (kind == MatcherKind::kAuto)  // a video is an ordered capture
-    kind = opt.video.empty() && in.images.size() <= opt.exhaustive_limit ? MatcherKind::kExhaustive : MatcherKind::kSequential;
+  const MatcherKind kind = ResolveMatcher(opt, in.images.size());
   const bool ours = opt.matching_backend == MatchingBackend::kOurs;
   OptionList options;
   options.Add("matcher", MatcherKindName(kind)).Add("backend", MatchingBackendName(opt.matching_backend));
   options.Add("sequential_overlap", opt.sequential_overlap).Append("match", opt.match.ToList());
+  if (kind == MatcherKind::kRetrieval) options.Append("retrieval", opt.retrieval.ToList());
   const std::string fp = Fingerprint(fp_features + "|match:" + options.Text());
   if (run.ws.StageDone("matching", fp)) {
     run.summary.stages_skipped.push_back("matching");
@@ -126,16 +140,29 @@ std::string RunMatching(SparseRun& run, const IngestResult& in, const std::strin
   }
   run.ws.ClearStage("matching");
   const Stopwatch clock;
-  if (ours) MatchWithOurs(run, kind);
+  RetrievalFigures retrieval;
+  if (kind == MatcherKind::kRetrieval && ours) retrieval = MatchWithRetrieval(run, in, fp_features);
+  else if (kind == MatcherKind::kRetrieval) MatchWithColmapVocabTree(run);
+  else if (ours) MatchWithOurs(run, kind);
   else MatchWithColmap(run, kind);
   const Database db(run.ws.database());
   std::size_t verified = 0;
   for (const auto& [pair, rows] : db.TwoViewGeometryPairs()) verified += rows > 0;
-  run.ws.RecordStage("matching", {{"seconds", clock.Seconds()}, {"pairs", static_cast<double>(db.NumRows("matches"))},
-                                  {"verified_pairs", static_cast<double>(verified)},
-                                  {"colmap_matcher", ours ? 0.0 : 1.0},
-                                  {"sequential", kind == MatcherKind::kSequential ? 1.0 : 0.0}},
-                     options);
+  std::vector<std::pair<std::string, double>> figures = {
+      {"seconds", clock.Seconds()}, {"pairs", static_cast<double>(db.NumRows("matches"))},
+      {"verified_pairs", static_cast<double>(verified)}, {"colmap_matcher", ours ? 0.0 : 1.0},
+      {"sequential", kind == MatcherKind::kSequential ? 1.0 : 0.0}, {"retrieval", kind == MatcherKind::kRetrieval ? 1.0 : 0.0}};
+  if (kind == MatcherKind::kRetrieval && ours) {
+    figures.insert(figures.end(), {{"vocabulary_words", static_cast<double>(retrieval.words)},
+                                   {"vocabulary_cached", retrieval.vocabulary_cached ? 1.0 : 0.0},
+                                   {"vocabulary_seconds", retrieval.vocabulary_seconds},
+                                   {"retrieval_seconds", retrieval.retrieval_seconds},
+                                   {"capture_pairs", static_cast<double>(retrieval.capture_pairs)},
+                                   {"retrieval_pairs", static_cast<double>(retrieval.retrieval_pairs)},
+                                   {"bridge_pairs", static_cast<double>(retrieval.bridge_pairs)},
+                                   {"pieces", static_cast<double>(retrieval.pieces)}});
+  }
+  run.ws.RecordStage("matching", figures, options);
   run.ws.MarkStageDone("matching", fp);
   run.summary.stages_run.push_back("matching");
   return fp;

@@ -246,6 +246,7 @@ void SparseOptions::Check() const {
   video_options.Check();
   features.Check();
   match.Check();
+  retrieval.Check();
   CheckRange("SparseOptions.sequential_overlap", sequential_overlap, 1, 100000);
   CheckThreads("--threads", threads);
   for (double p : camera_params)

@@ -21,6 +21,17 @@ struct SparseRun {
   SparseSummary summary;
 };
 
+// What retrieval pairing did, for report.json's matching entry.
+struct RetrievalFigures {
+  std::size_t words = 0, capture_pairs = 0, retrieval_pairs = 0, bridge_pairs = 0, pieces = 0;
+  bool vocabulary_cached = false;
+  double vocabulary_seconds = 0, retrieval_seconds = 0;
+};
+// Retrieval pairs matched and verified with our matcher (retrieval_matching.cpp), or COLMAP's
+// vocabulary tree and vocab_tree_matcher.
+RetrievalFigures MatchWithRetrieval(SparseRun& run, const IngestResult& in, const std::string& fp_features);
+void MatchWithColmapVocabTree(SparseRun& run);
+
 // Each returns its fingerprint, or the model it adopted into WS/sparse.
 std::string RunMatching(SparseRun& run, const IngestResult& in, const std::string& fp_features);
 Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const std::filesystem::path& images_dir,

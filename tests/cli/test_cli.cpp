@@ -59,6 +59,10 @@ TEST(Cli, UsageErrorsExitWith2) {
   const auto r = RunCli({"run", "--workspace", "/tmp/x"});
   EXPECT_EQ(r.rc, ExitCode(ErrorKind::kUsage));
   EXPECT_NE(r.out.find("--images DIR or --video FILE"), std::string::npos) << r.out;
+  const auto k = RunCli({"reconstruct", "--images", "/tmp", "--workspace", "/tmp/x", "--matcher", "retrieval",
+                         "--retrieval-neighbours", "0"});
+  EXPECT_EQ(k.rc, ExitCode(ErrorKind::kUsage));
+  EXPECT_NE(k.out.find("--retrieval-neighbours must be"), std::string::npos) << k.out;
 }
 
 TEST(Cli, BadInputExitsWith3AndNamesTheFile) {

@@ -107,9 +107,14 @@ TEST(Ingest, ReadsExifFocalMakeModelAndOrientation) {
     exif["Exif.Image.Model"] = "Phone 9";
     exif["Exif.Image.Orientation"] = uint16_t(6);
     exif["Exif.Photo.FocalLengthIn35mmFilm"] = uint16_t(26);
+    // b.jpg comes from a camera whose clock was never set: it writes zeros.
+    exif["Exif.Photo.DateTimeOriginal"] = std::string(n[0] == 'a' ? "2026:03:04 10:20:30" : "0000:00:00 00:00:00");
+    exif["Exif.Photo.SubSecTimeOriginal"] = "5";
     image->writeMetadata();
   }
   const IngestResult r = IngestImages(dir.path());
+  EXPECT_EQ(r.images[0].capture_time, "2026:03:04 10:20:30.500");
+  EXPECT_EQ(r.images[1].capture_time, "") << "an unset clock is no time";
   ASSERT_EQ(r.images.size(), 2u);
   EXPECT_EQ(r.images[0].make, "Acme");
   EXPECT_EQ(r.images[0].model, "Phone 9");

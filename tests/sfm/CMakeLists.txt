@@ -1,2 +1,2 @@
-metricsfm_add_test(test_sfm SOURCES test_colmap_runner.cpp test_colmap_interop.cpp test_reconstruct.cpp test_matching.cpp
-                   DEPS metricsfm_synth opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_videoio)
+metricsfm_add_test(test_sfm SOURCES test_colmap_runner.cpp test_colmap_interop.cpp test_reconstruct.cpp test_matching.cpp test_retrieval.cpp
+                   DEPS metricsfm_synth exiv2lib opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_videoio)

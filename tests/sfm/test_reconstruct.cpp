@@ -1,7 +1,10 @@
 // The sparse reconstruction controller end to end on a generated room.
 #include <gtest/gtest.h>
 
+#include <exiv2/exiv2.hpp>
 #include <fstream>
+#include <random>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -85,6 +88,56 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
   EXPECT_NE(test::ErrorMessage([&] { RunSparse(o2, ws); }).find("already holds another scene (30 images"),
             std::string::npos);
   EXPECT_TRUE(HasModel(ws.sparse_model())) << "the earlier result survives the refusal";
+}
+
+TEST(Reconstruct, RetrievalPairsRegisterAShuffledRoomWithAFractionOfThePairs) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  DemoRoom(dir.path());
+  // The photos under names in no capture order, as a cloud service renames them.
+  std::vector<fs::path> photos;
+  for (const auto& e : fs::directory_iterator(dir / "scene" / "images")) photos.push_back(e.path());
+  std::sort(photos.begin(), photos.end());
+  std::mt19937 rng(11);
+  std::shuffle(photos.begin(), photos.end(), rng);
+  fs::create_directories(dir / "shuffled");
+  for (std::size_t i = 0; i < photos.size(); ++i)
+    fs::copy_file(photos[i], dir / "shuffled" / ("p" + std::to_string(1000 + i) + ".jpg"));
+  SparseOptions opt = DemoRoomOptions(dir.path());
+  opt.images = dir / "shuffled";
+  opt.matcher = MatcherKind::kRetrieval;
+  opt.retrieval.neighbours = 8;
+  Workspace ws(dir / "ws");
+  const SparseSummary s = RunSparse(opt, ws);
+  EXPECT_EQ(s.registered, 30u);
+  auto matching = [&] { return nlohmann::json::parse(ReadFileToString(ws.report()))["stages"]["matching"]; };
+  const auto m = matching();
+  EXPECT_EQ(m["retrieval"], 1.0);
+  EXPECT_LE(m["pairs"].get<double>(), 30 * 8.0) << "at most k pairs an image";
+  EXPECT_LT(m["pairs"].get<double>(), 0.55 * 435) << "exhaustive: 435";
+  EXPECT_EQ(m["pieces"], 1.0);
+  EXPECT_EQ(m["capture_pairs"], 0.0) << "no EXIF time, no capture order";
+  EXPECT_EQ(m["vocabulary_cached"], 0.0);
+  EXPECT_TRUE(fs::exists(ws.vocabulary()));
+  // Another k matches again with the vocabulary it has.
+  opt.retrieval.neighbours = 6;
+  EXPECT_EQ(RunSparse(opt, ws).stages_run, (std::vector<std::string>{"matching", "mapping"}));
+  EXPECT_EQ(matching()["vocabulary_cached"], 1.0);
+  EXPECT_LT(matching()["pairs"].get<double>(), m["pairs"].get<double>());
+
+  // With EXIF capture times (the true order, 2 s apart) each photo is also paired with the next three.
+  opt.retrieval.neighbours = 8;
+  for (std::size_t i = 0; i < photos.size(); ++i) {
+    const std::size_t taken = static_cast<std::size_t>(std::stoi(photos[i].stem().string().substr(4)));  // img_NNNN
+    auto image = Exiv2::ImageFactory::open((dir / "shuffled" / ("p" + std::to_string(1000 + i) + ".jpg")).string());
+    image->readMetadata();
+    char stamp[32];
+    std::snprintf(stamp, sizeof(stamp), "2026:05:01 10:%02zu:%02zu", taken * 2 / 60, taken * 2 % 60);
+    image->exifData()["Exif.Photo.DateTimeOriginal"] = std::string(stamp);
+    image->writeMetadata();
+  }
+  EXPECT_EQ(RunSparse(opt, ws).registered, 30u);
+  EXPECT_EQ(matching()["capture_pairs"], 29 + 28 + 27.0);
 }
 
 TEST(Reconstruct, KnownCalibrationIsUsedAndKeptFixed) {

@@ -12,13 +12,14 @@
 #include "metricsfm/options.hpp"
 #include "metricsfm/pipeline/workspace.hpp"
 #include "metricsfm/sfm/matching.hpp"
+#include "metricsfm/sfm/retrieval.hpp"
 
 namespace metricsfm {
 
-enum class MatcherKind { kAuto, kExhaustive, kSequential };
+enum class MatcherKind { kAuto, kExhaustive, kSequential, kRetrieval };
 enum class MatchingBackend { kOurs, kColmap };  // OpenCV FLANN + RANSAC, or COLMAP's CPU matchers
 
-// "auto", "exhaustive", "sequential" / "ours", "colmap"; kUsage naming `flag` for another word.
+// "auto", "exhaustive", "sequential", "retrieval" / "ours", "colmap"; kUsage naming `flag` for another word.
 MatcherKind ParseMatcherKind(const std::string& name, const std::string& flag = "--matcher");
 MatchingBackend ParseMatchingBackend(const std::string& name, const std::string& flag = "--matching-backend");
 const char* MatcherKindName(MatcherKind kind);
@@ -31,10 +32,11 @@ struct SparseOptions {
   VideoOptions video_options;
   FeatureOptions features;
   MatchOptions match;
+  RetrievalOptions retrieval;
   MatcherKind matcher = MatcherKind::kAuto;
   MatchingBackend matching_backend = MatchingBackend::kOurs;
   int sequential_overlap = 10;
-  std::size_t exhaustive_limit = 80;  // auto: exhaustive up to this many images, sequential beyond
+  std::size_t exhaustive_limit = 80;  // auto: exhaustive up to this many photos, retrieval beyond
   // A known calibration, as COLMAP's ImageReader.camera_model / camera_params: every camera gets
   // this model (a COLMAP name, e.g. "PINHOLE") and these parameters in COLMAP's order instead of
   // SIMPLE_RADIAL from EXIF. Empty: estimated by the mapper from the EXIF or default prior.

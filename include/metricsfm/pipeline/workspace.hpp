@@ -33,6 +33,9 @@ class Workspace {
   std::filesystem::path images_tmp() const { return root_ / "image_links.tmp"; }
   std::filesystem::path database() const { return root_ / "database.db"; }
   std::filesystem::path database_tmp() const { return root_ / "database.db.new"; }
+  // Retrieval pairing's visual vocabulary (ours), and COLMAP's vocabulary tree (--matching-backend colmap).
+  std::filesystem::path vocabulary() const { return root_ / "vocabulary.bin"; }
+  std::filesystem::path colmap_vocab_tree() const { return root_ / "vocab_tree.bin"; }
   std::filesystem::path sparse() const { return root_ / "sparse"; }
   std::filesystem::path sparse_model() const { return root_ / "sparse" / "0"; }
   std::filesystem::path sparse_tmp() const { return root_ / "sparse.tmp"; }
