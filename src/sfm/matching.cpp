@@ -15,6 +15,7 @@
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/progress.hpp"
+#include "metricsfm/sfm/descriptor_dots.hpp"
 #include "metricsfm/threads.hpp"
 
 namespace metricsfm {
@@ -72,16 +73,19 @@ struct Neighbours {
 
 void NearestNeighbours(const ImageFeatures& a, const ImageFeatures& b, Neighbours& ab, Neighbours& ba) {
   constexpr Eigen::Index kBlock = 1024;
-  Eigen::MatrixXf S;
+  const auto nb = static_cast<std::size_t>(b.descriptors.rows());
+  std::vector<float> S;
   for (Eigen::Index r0 = 0; r0 < a.descriptors.rows(); r0 += kBlock) {
     const Eigen::Index rows = std::min(kBlock, a.descriptors.rows() - r0);
-    S.noalias() = a.descriptors.middleRows(r0, rows) * b.descriptors.transpose();
-    for (Eigen::Index j = 0; j < S.cols(); ++j)
-      for (Eigen::Index i = 0; i < rows; ++i) {
-        const float s = S(i, j);
-        ab.Offer(r0 + i, static_cast<int>(j), s);
-        ba.Offer(j, static_cast<int>(r0 + i), s);
+    S.resize(static_cast<std::size_t>(rows) * nb);
+    DescriptorDots(a.descriptors.row(r0).data(), static_cast<std::size_t>(rows), b.descriptors.data(), nb, S.data());
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      const float* row = S.data() + static_cast<std::size_t>(i) * nb;
+      for (std::size_t j = 0; j < nb; ++j) {
+        ab.Offer(r0 + i, static_cast<int>(j), row[j]);
+        ba.Offer(static_cast<Eigen::Index>(j), static_cast<int>(r0 + i), row[j]);
       }
+    }
   }
 }
 

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "metricsfm/error.hpp"
+#include "metricsfm/sfm/descriptor_dots.hpp"
 #include "metricsfm/sfm/retrieval.hpp"
 #include "metricsfm/threads.hpp"
 
@@ -33,16 +34,21 @@ std::vector<int> NearestCentres(const DescriptorRows& centres, const DescriptorR
   constexpr std::size_t kBlock = 1024;
   const std::size_t blocks = (out.size() + kBlock - 1) / kBlock;
   ParallelFor(blocks, threads, [&](std::size_t b0, std::size_t b1, int) {
-    Eigen::MatrixXf scores;
+    const auto k = static_cast<std::size_t>(centres.rows());
+    std::vector<float> dots;
     for (std::size_t b = b0; b < b1; ++b) {
-      const auto r0 = static_cast<Eigen::Index>(b * kBlock);
-      const Eigen::Index n = std::min<Eigen::Index>(static_cast<Eigen::Index>(kBlock), rows.rows() - r0);
-      scores.noalias() = centres * rows.middleRows(r0, n).transpose();  // centres x n
-      scores.colwise() -= half_norm;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        Eigen::Index best = 0;
-        scores.col(i).maxCoeff(&best);
-        out[static_cast<std::size_t>(r0 + i)] = static_cast<int>(best);
+      const std::size_t r0 = b * kBlock, n = std::min(kBlock, out.size() - r0);
+      dots.resize(n * k);
+      DescriptorDots(rows.row(static_cast<Eigen::Index>(r0)).data(), n, centres.data(), k, dots.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        const float* d = dots.data() + i * k;
+        std::size_t best = 0;
+        float best_score = d[0] - half_norm[0];
+        for (std::size_t c = 1; c < k; ++c) {
+          const float score = d[c] - half_norm[static_cast<Eigen::Index>(c)];
+          if (score > best_score) best_score = score, best = c;
+        }
+        out[r0 + i] = static_cast<int>(best);
       }
     }
   }, 1);

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cstdio>
 #include <numeric>
 #include <random>
 
 #include "metricsfm/features.hpp"
 #include "metricsfm/io/database.hpp"
+#include "metricsfm/sfm/descriptor_dots.hpp"
 #include "metricsfm/sfm/matching.hpp"
 #include "metricsfm/synth.hpp"
 #include "support/test_util.hpp"
@@ -23,6 +25,28 @@ TEST(Matching, PairLists) {
   const auto quad = SequentialPairs(ids, 2, true);
   EXPECT_EQ(quad.size(), 17u + 6u + 2u);
   EXPECT_NE(std::find(quad.begin(), quad.end(), std::make_pair(1u, 9u)), quad.end());
+}
+
+TEST(Matching, DescriptorDotsAgreeWithTheirDefinition) {
+  // Odd sizes: an unpaired last row of a, columns of b beyond the last block of four, one tile and a part.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  for (const auto& [na, nb] : {std::pair<std::size_t, std::size_t>{37, 83}, {1, 1}, {2, 4}, {130, 67}}) {
+    std::vector<float> a(na * 128), b(nb * 128);
+    for (auto& v : a) v = u(rng);
+    for (auto& v : b) v = u(rng);
+    std::vector<float> fast(na * nb, -9.f), portable(na * nb, -9.f);
+    DescriptorDots(a.data(), na, b.data(), nb, fast.data());
+    DescriptorDots(a.data(), na, b.data(), nb, portable.data(), DotKernel::kPortable);
+    for (std::size_t i = 0; i < na; ++i)
+      for (std::size_t j = 0; j < nb; ++j) {
+        double exact = 0;
+        for (std::size_t k = 0; k < 128; ++k) exact += double(a[i * 128 + k]) * b[j * 128 + k];
+        ASSERT_NEAR(fast[i * nb + j], exact, 1e-4) << na << "x" << nb << " at " << i << "," << j;
+        ASSERT_NEAR(portable[i * nb + j], exact, 1e-4) << na << "x" << nb << " at " << i << "," << j;
+      }
+  }
+  std::printf("AVX2 kernel in use: %s\n", DescriptorDotsUseAvx2() ? "yes" : "no");
 }
 
 TEST(Matching, RecoversAPermutationOfNoisyDescriptors) {
