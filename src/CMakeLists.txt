@@ -24,7 +24,7 @@ metricsfm_add_stage(sfm SOURCES sfm/matching.cpp sfm/descriptor_dots.cpp sfm/voc
 
 metricsfm_add_stage(synth
   SOURCES synth/layout.cpp synth/layout_builder.cpp synth/furniture.cpp synth/camera_path.cpp synth/textures.cpp synth/tracer.cpp synth/render.cpp
-          synth/scan.cpp synth/dataset.cpp synth/scene_rays.cpp
+          synth/scan.cpp synth/dataset.cpp synth/scene_rays.cpp synth/flat.cpp synth/flat_path.cpp
   DEPS metricsfm_geometry metricsfm_io metricsfm_common nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs
        opencv_videoio Threads::Threads)
 

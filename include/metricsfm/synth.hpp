@@ -89,6 +89,11 @@ struct SynthConfig {
   int furniture_groups = 0;  // desk or table sets, sofas, ...; 0 = chosen from the floor area
   RoomKind room_kind = RoomKind::kMixed;
   RoomShape room_shape = RoomShape::kRectangle;
+  // 1: one room. 0 or 2-4: a flat of that many rooms (0: 2-4 drawn from the seed) in a 7-12 x 5-9 m
+  // rectangle, split by full-height partitions with one doorway each; each room furnished as a room
+  // of `room_kind` (mixed: a kind drawn per room). A flat ignores the room size range; a shape other
+  // than the rectangle is a usage error (Check).
+  int rooms = 1;
   bool distractors = true;   // shelves, cabinets, clutter, windowsills
   FurnitureHeights heights;
 
@@ -114,7 +119,8 @@ struct SynthConfig {
   void Check() const;              // kUsage naming the flag (--room-min, --k1, ...)
 };
 
-// Presets: "demo" (small, fast, for the README), "default", "video".
+// Presets: "demo" (small, fast, for the README), "default", "video", "collection", "flat" (a walk
+// of 120 images through a flat of 2-4 rooms).
 SynthConfig SynthPreset(const std::string& name);
 
 struct Box {
@@ -149,6 +155,23 @@ struct SynthCameraPose {
   Eigen::Matrix3d R_cam_to_world = Eigen::Matrix3d::Identity();
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double timestamp = 0;  // seconds (video)
+  int room = 0;          // index into SynthScene::rooms (a flat; 0 for one room)
+};
+
+// A flat's room: the free floor between its walls and partitions' faces.
+struct SynthRoom {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  RoomKind kind = RoomKind::kMixed;
+};
+
+// An opening in a partition: centred at `center` on the partition's mid-plane, `width` along it and
+// `height` from the floor to the lintel, through a partition `thickness` thick. axis 0: the
+// partition runs along y (x is fixed), 1: along x.
+struct SynthDoorway {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  double width = 0, height = 0, thickness = 0;
+  int axis = 0;
+  int rooms[2] = {0, 0};  // the rooms on its low and high side
 };
 
 struct SynthScene {
@@ -160,6 +183,11 @@ struct SynthScene {
                                          // room: no object; yawed for a chamfer), or -1
   std::vector<Box> boxes;
   std::vector<SceneObject> objects;
+  // A flat (empty for one room): its rooms, doorways, and the boxes that make the partitions (full-height
+  // pieces and the lintels over the doorways: parts of the building like corner_block, no object).
+  std::vector<SynthRoom> rooms;
+  std::vector<SynthDoorway> doorways;
+  std::vector<int> partition_boxes;
   Camera camera;
   std::vector<SynthCameraPose> poses;
 };

@@ -12,14 +12,14 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
   struct Options {
     std::string out, preset = "default", path, room_kind, room_shape;
     std::uint64_t seed = 1;
-    int images = 0, width = 0, height = 0, blur = 0, supersample = 0, jpeg = -1;
+    int images = 0, width = 0, height = 0, blur = 0, supersample = 0, jpeg = -1, rooms = -1;
     double fov = 0, k1 = 0, noise = -1, spacing = 0, room_min = 0, room_max = 0;
     bool exact = false, no_distractors = false;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--out,-o", o->out, "Output folder")->required();
   cmd->add_option("--seed", o->seed, "Random seed (same seed, same bytes)")->capture_default_str();
-  cmd->add_option("--preset", o->preset, "demo, default, video or collection")->capture_default_str();
+  cmd->add_option("--preset", o->preset, "demo, default, video, collection or flat")->capture_default_str();
   cmd->add_option("--path", o->path, "Capture: walk, collection or video")->check(CLI::IsMember({"walk", "collection", "video"}));
   auto* images = cmd->add_option("--images", o->images, "Number of images (frames for video), 1 to 100000");
   cmd->add_option("--width", o->width, "Image width in pixels")->check(CLI::Range(16, 8192));
@@ -36,6 +36,7 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
   cmd->add_option("--room-kind", o->room_kind,
                   "Furnishing: mixed, office, meeting, kitchen_diner, living, bedroom, sparse, cluttered, nonstandard");
   cmd->add_option("--room-shape", o->room_shape, "Floor shape: rectangle, l (a full-height block in one corner) or chamfer (a corner cut off by a wall across it)");
+  cmd->add_option("--rooms", o->rooms, "1: one room; 2-4: a flat of that many rooms; 0: a flat of 2-4 rooms from the seed")->check(CLI::Range(0, 4));
   cmd->add_flag("--exact-heights", o->exact, "Every furniture class exactly at its mean height");
   cmd->add_flag("--no-distractors", o->no_distractors, "No shelves, cabinets, clutter or windows");
   cmd->callback([o, images, &g] {
@@ -58,6 +59,7 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
     if (o->room_max) c.max_width = o->room_max;
     if (!o->room_kind.empty()) c.room_kind = ParseRoomKind(o->room_kind);
     if (!o->room_shape.empty()) c.room_shape = ParseRoomShape(o->room_shape);
+    if (o->rooms >= 0) c.rooms = o->rooms;
     // One end of the range given: the other follows it; both given: they must be in order (Check).
     if (o->room_min && !o->room_max && c.min_width > c.max_width) c.max_width = c.min_width;
     if (o->room_max && !o->room_min && c.min_width > c.max_width) c.min_width = c.max_width;

@@ -8,13 +8,22 @@
 #include "layout.hpp"
 
 namespace metricsfm::synth {
-namespace {
 
 using Eigen::Matrix3d;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
+namespace {
 constexpr double kDeg = M_PI / 180.0;
+}  // namespace
+
+void SetCamera(const SynthConfig& cfg, SynthScene& s) {
+  const double f = (cfg.width / 2.0) / std::tan(cfg.hfov_deg * kDeg / 2.0);
+  s.camera = MakeCamera(CameraModelId::kSimpleRadial, static_cast<std::uint64_t>(cfg.width),
+                        static_cast<std::uint64_t>(cfg.height), f);
+  s.camera.camera_id = 1;
+  s.camera.params[3] = cfg.k1;
+}
 
 // Camera axes looking along yaw (about +z) with `pitch` downwards and `roll` about the view.
 Matrix3d LookRotation(double yaw, double pitch, double roll) {
@@ -30,6 +39,14 @@ Matrix3d LookRotation(double yaw, double pitch, double roll) {
 
 // Smooth noise in [-1, 1] along a path parameter.
 double Wobble(double t, std::uint64_t seed) { return 2.0 * ValueNoise(t, 0.5, seed) - 1.0; }
+
+std::string FrameName(int i, const char* prefix) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%s%04d", prefix, i);
+  return buf;
+}
+
+namespace {
 
 struct Loop {
   Vector2d center;
@@ -70,21 +87,10 @@ bool InBlock(const SynthScene& s, const Vector2d& p, Vector2d* moved = nullptr) 
   return true;
 }
 
-std::string FrameName(int i, const char* prefix) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%s%04d", prefix, i);
-  return buf;
-}
-
 }  // namespace
 
 void GenerateCameras(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
-  const double f = (cfg.width / 2.0) / std::tan(cfg.hfov_deg * kDeg / 2.0);
-  s.camera = MakeCamera(CameraModelId::kSimpleRadial, static_cast<std::uint64_t>(cfg.width),
-                        static_cast<std::uint64_t>(cfg.height), f);
-  s.camera.camera_id = 1;
-  s.camera.params[3] = cfg.k1;
-
+  SetCamera(cfg, s);
   const std::uint64_t seed = rng.Next();
   const Loop loop = WalkLoop(s);
   const double pitch_lo = cfg.min_pitch_deg * kDeg, pitch_hi = cfg.max_pitch_deg * kDeg;

@@ -113,6 +113,9 @@ void SynthConfig::Check() const {
   CheckPositive("SynthConfig.video_fps", video_fps);
   CheckPositive("SynthConfig.video_speed", video_speed);
   CheckThreads("--threads", threads);
+  CheckRange("--rooms", rooms, 0, 4);
+  if (rooms != 1 && room_shape != RoomShape::kRectangle)
+    throw Error(ErrorKind::kUsage, "--room-shape: a flat (--rooms other than 1) has rectangular rooms");
 }
 
 SynthConfig SynthPreset(const std::string& name) {
@@ -138,7 +141,13 @@ SynthConfig SynthPreset(const std::string& name) {
     c.path = CapturePath::kCollection;
     return c;
   }
-  throw Error(ErrorKind::kUsage, "unknown synth preset '" + name + "' (demo, default, video, collection)");
+  if (name == "flat") {
+    // A walk through a flat of 2-4 rooms (the seed chooses): more images, as there is more to see.
+    c.rooms = 0;
+    c.num_images = 120;
+    return c;
+  }
+  throw Error(ErrorKind::kUsage, "unknown synth preset '" + name + "' (demo, default, video, collection, flat)");
 }
 
 SynthScene GenerateScene(const SynthConfig& config) {
@@ -149,8 +158,13 @@ SynthScene GenerateScene(const SynthConfig& config) {
   synth::Rng rng(config.seed);
   SynthScene scene;
   synth::Rng layout_rng = rng.Fork(1), camera_rng = rng.Fork(2);
-  synth::GenerateLayout(config, layout_rng, scene);
-  synth::GenerateCameras(config, camera_rng, scene);
+  if (config.rooms == 1) {
+    synth::GenerateLayout(config, layout_rng, scene);
+    synth::GenerateCameras(config, camera_rng, scene);
+  } else {
+    synth::GenerateFlat(config, layout_rng, scene);
+    synth::GenerateFlatCameras(config, camera_rng, scene);
+  }
   return scene;
 }
 
@@ -159,6 +173,31 @@ namespace {
 using nlohmann::ordered_json;
 
 ordered_json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// A flat's rooms (with the images taken in each), doorways and partition boxes; one room has none of these keys.
+void FlatJson(const SynthScene& s, ordered_json& j) {
+  ordered_json rooms = ordered_json::array();
+  for (std::size_t r = 0; r < s.rooms.size(); ++r) {
+    const SynthRoom& room = s.rooms[r];
+    ordered_json images = ordered_json::array();
+    for (std::size_t i = 0; i < s.poses.size(); ++i)
+      if (s.poses[i].room == static_cast<int>(r)) images.push_back(i);
+    rooms.push_back({{"x0", room.x0}, {"y0", room.y0}, {"x1", room.x1}, {"y1", room.y1}, {"kind", RoomKindName(room.kind)},
+                     {"floor_area", (room.x1 - room.x0) * (room.y1 - room.y0)}, {"images", images}});
+  }
+  j["rooms"] = rooms;
+  ordered_json doorways = ordered_json::array();
+  for (const SynthDoorway& d : s.doorways)
+    doorways.push_back({{"center", {d.center.x(), d.center.y()}}, {"width", d.width}, {"height", d.height},
+                        {"thickness", d.thickness}, {"along", d.axis == 0 ? "y" : "x"}, {"rooms", {d.rooms[0], d.rooms[1]}}});
+  j["doorways"] = doorways;
+  ordered_json partitions = ordered_json::array();
+  for (int b : s.partition_boxes) {
+    const Box& box = s.boxes[static_cast<std::size_t>(b)];
+    partitions.push_back({{"center", Vec(box.center)}, {"half_size", Vec(box.half)}});
+  }
+  j["partitions"] = partitions;
+}
 
 ordered_json TruthJson(const SynthConfig& cfg, const SynthScene& s, const std::string& ext) {
   ordered_json j;
@@ -169,7 +208,7 @@ ordered_json TruthJson(const SynthConfig& cfg, const SynthScene& s, const std::s
   j["frame"] = "right-handed, z up, floor at z = 0; cameras x right, y down, z forward (COLMAP)";
   j["path"] = cfg.path == CapturePath::kWalk ? "walk" : cfg.path == CapturePath::kVideo ? "video" : "collection";
   j["room"] = {{"width", s.width}, {"depth", s.depth}, {"ceiling", s.ceiling}, {"kind", RoomKindName(cfg.room_kind)},
-               {"shape", RoomShapeName(cfg.room_shape)}};
+               {"shape", s.rooms.empty() ? RoomShapeName(cfg.room_shape) : "flat"}};
   ordered_json outline = ordered_json::array();
   for (const Eigen::Vector2d& p : s.outline) outline.push_back({p.x(), p.y()});
   j["room"]["outline"] = outline;
@@ -189,6 +228,7 @@ ordered_json TruthJson(const SynthConfig& cfg, const SynthScene& s, const std::s
                       {"timestamp", p.timestamp},
                       {"camera_to_world", {{"rotation", rot}, {"translation", Vec(p.center)}}},
                       {"colmap", {{"qvec", {q[0], q[1], q[2], q[3]}}, {"tvec", Vec(t)}}}});
+    if (!s.rooms.empty()) images.back()["room"] = p.room;
   }
   j["images"] = images;
   ordered_json objects = ordered_json::array();
@@ -203,6 +243,7 @@ ordered_json TruthJson(const SynthConfig& cfg, const SynthScene& s, const std::s
                        {"position", Vec(o.position)}, {"yaw", o.yaw}, {"parts", boxes}});
   }
   j["objects"] = objects;
+  if (!s.rooms.empty()) FlatJson(s, j);
   return j;
 }
 

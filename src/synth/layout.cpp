@@ -210,13 +210,7 @@ void PlaceGroups(const SynthConfig& cfg, Rng& rng, const SynthScene& s, LayoutBu
 
 }  // namespace
 
-void GenerateLayout(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
-  s.width = rng.Uniform(cfg.min_width, cfg.max_width);
-  s.depth = rng.Uniform(cfg.min_width, cfg.max_width);
-  s.ceiling = rng.Uniform(cfg.min_ceiling, cfg.max_ceiling);
-  LayoutBuilder b(cfg, rng, s);
-
-  // Surfaces of the room.
+Vector3d RoomSurfaces(Rng& rng, SynthScene& s, LayoutBuilder& b) {
   const int floor_kind = rng.UniformInt(0, 2);
   if (floor_kind == 0) s.floor_material = b.RandomWood();
   else if (floor_kind == 1)
@@ -233,9 +227,10 @@ void GenerateLayout(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
                                        Vector3d::Zero(), 0.1);
   }
   s.ceiling_material = b.AddMaterial(MaterialKind::kPlaster, Vector3d::Constant(0.93), Vector3d::Zero(), 0.1);
+  return paint;
+}
 
-  b.Shape();
-
+void FurnishRoom(const SynthConfig& cfg, Rng& rng, SynthScene& s, LayoutBuilder& b) {
   // Skirting boards along every wall and a few sockets and switches: the small details on
   // otherwise bare walls that a real room has.
   if (cfg.distractors) b.WallDetails();
@@ -259,6 +254,16 @@ void GenerateLayout(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
     const int posters = rng.UniformInt(1, 4);
     for (int i = 0; i < posters; ++i) b.Poster(rng.UniformInt(0, 3));
   }
+}
+
+void GenerateLayout(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
+  s.width = rng.Uniform(cfg.min_width, cfg.max_width);
+  s.depth = rng.Uniform(cfg.min_width, cfg.max_width);
+  s.ceiling = rng.Uniform(cfg.min_ceiling, cfg.max_ceiling);
+  LayoutBuilder b(cfg, rng, s);
+  RoomSurfaces(rng, s, b);
+  b.Shape();
+  FurnishRoom(cfg, rng, s, b);
 }
 
 }  // namespace metricsfm::synth

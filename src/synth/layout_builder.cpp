@@ -94,10 +94,27 @@ void LayoutBuilder::WallPlace(int w, double along, double depth, Vector2d& cente
 
 bool LayoutBuilder::ReserveWall(int w, double a, double b, double top) {
   if (a < 0.05 || b > WallLength(w) - 0.05) return false;
+  if (CrossesOpening(w, a, b, 0.05)) return false;
   for (const auto& r : wall_used_)
     if (r.wall == w && a < r.b + 0.05 && b > r.a - 0.05 && (!r.poster || top > r.lo)) return false;
   wall_used_.push_back({w, a, b, 0.0, top, false});
   return true;
+}
+
+bool LayoutBuilder::CrossesOpening(int w, double a, double b, double margin) const {
+  for (const auto& r : openings_)
+    if (r.wall == w && a < r.b + margin && b > r.a - margin) return true;
+  return false;
+}
+
+void LayoutBuilder::Opening(int w, double a, double b, double clear) {
+  openings_.push_back({w, a, b, 0.0, s_.ceiling, false});
+  // The clear zone, 10 cm wider and deeper than asked: parts reach a little past what their group
+  // reserves (a chair pulled out), and the zone must stay free of every part.
+  Vector2d c;
+  double yaw;
+  WallPlace(w, (a + b) / 2, clear + 0.1, c, yaw);
+  used_.push_back({c, {(b - a) / 2 + 0.1, (clear + 0.1) / 2}, yaw});
 }
 
 void LayoutBuilder::Shape() {
@@ -180,6 +197,7 @@ void LayoutBuilder::ChamferCorner() {
 }
 
 bool LayoutBuilder::Door(int w) {
+  if (interior_[w]) return false;  // a flat's partition: its doorway is the way through
   const double leaf_w = rng_.Uniform(0.8, 0.92), top = DrawHeight(cfg_.heights.door, rng_);
   if (top > s_.ceiling - 0.15) return false;
   const double along = rng_.Uniform(0.3 + leaf_w / 2, WallLength(w) - 0.3 - leaf_w / 2);
@@ -205,6 +223,7 @@ bool LayoutBuilder::Door(int w) {
 }
 
 bool LayoutBuilder::Window(int w) {
+  if (interior_[w]) return false;
   const double width = rng_.Uniform(0.9, 1.6), sill = DrawHeight(cfg_.heights.windowsill, rng_);
   const double top = std::min(sill + 1.3, s_.ceiling - 0.2);
   const double along = rng_.Uniform(0.3 + width / 2, WallLength(w) - 0.3 - width / 2);
@@ -229,6 +248,7 @@ void LayoutBuilder::Poster(int w) {
   const double zc = rng_.Uniform(1.3, std::min(1.8, s_.ceiling - ph / 2 - 0.15));
   const double along = rng_.Uniform(0.2 + pw / 2, WallLength(w) - 0.2 - pw / 2);
   // Posters may hang above low furniture but not over doors, windows or shelves.
+  if (CrossesOpening(w, along - pw / 2, along + pw / 2, 0.05)) return;
   for (const auto& r : wall_used_)
     if (r.wall == w && along - pw / 2 < r.b && along + pw / 2 > r.a && r.top > zc - ph / 2 && r.lo < zc + ph / 2) return;
   wall_used_.push_back({w, along - pw / 2, along + pw / 2, zc - ph / 2, zc + ph / 2, true});
@@ -254,15 +274,28 @@ void LayoutBuilder::WallDetails() {
     }
     Vector2d c;
     double yaw;
-    WallPlace(w, (from + to) / 2, 0.0, c, yaw);
-    Begin(FurnitureClass::kClutter, c, yaw, h);
-    Part({-(to - from) / 2 + 0.015, 0.0, 0}, {(to - from) / 2 - 0.015, 0.015, h}, board);
+    // A flat's doorways break the board; one room has none and keeps its one board per wall.
+    std::vector<std::pair<double, double>> runs{{from, to}};
+    for (const auto& r : openings_)
+      for (std::size_t k = 0; k < runs.size(); ++k)
+        if (r.wall == w && runs[k].first <= r.a && r.b <= runs[k].second) {
+          runs.insert(runs.begin() + static_cast<std::ptrdiff_t>(k) + 1, {r.b, runs[k].second});
+          runs[k].second = r.a;
+          break;
+        }
+    for (const auto& [a, b] : runs) {
+      if (b - a < 0.05) continue;
+      WallPlace(w, (a + b) / 2, 0.0, c, yaw);
+      Begin(FurnitureClass::kClutter, c, yaw, h);
+      Part({-(b - a) / 2 + 0.015, 0.0, 0}, {(b - a) / 2 - 0.015, 0.015, h}, board);
+    }
     const int sockets = rng_.UniformInt(1, 3);
     const int plate = AddMaterial(MaterialKind::kPlaster, Rgb(0.97, 0.97, 0.95), Vector3d::Zero(), 0.1);
     for (int k = 0; k < sockets; ++k) {
       const double along = rng_.Uniform(0.3, WallLength(w) - 0.3);
       const double z = rng_.Chance(0.6) ? rng_.Uniform(0.25, 0.35) : rng_.Uniform(1.0, 1.15);
       if (along < from + 0.1 || along > to - 0.1) continue;  // behind the block
+      if (CrossesOpening(w, along - 0.04, along + 0.04, 0.1)) continue;
       WallPlace(w, along, 0.0, c, yaw);
       Begin(FurnitureClass::kClutter, c, yaw, z + 0.04);
       Part({-0.04, 0.0, z - 0.04}, {0.04, 0.012, z + 0.04}, plate);

@@ -54,6 +54,13 @@ class LayoutBuilder {
   // Skirting boards along every wall and a few sockets and switches.
   void WallDetails();
 
+  // --- A flat's room (flat.cpp builds the flat, each room with its own builder). ---
+  // Wall w is a partition: no door leaf or window goes on it.
+  void SetInterior(int w) { interior_[w] = true; }
+  // A doorway [a, b] along wall w: no skirting, socket or wall item across it, and the floor `clear`
+  // metres deep in front of it kept free, so that furniture never blocks the way through.
+  void Opening(int w, double a, double b, double clear);
+
   // --- Furniture groups (layout.cpp). ---
   bool DeskSet();
   bool DiningSet();
@@ -106,11 +113,22 @@ class LayoutBuilder {
   void Shelf(const Vector2d& p, double yaw, double w, double d, double height);
   void Cabinet(const Vector2d& p, double yaw, double w, double d, double top, FurnitureClass cls = FurnitureClass::kCabinet);
 
+  // Whether [a, b] along wall w comes within `margin` of a doorway.
+  bool CrossesOpening(int w, double a, double b, double margin) const;
+
   std::vector<Footprint> used_;
   std::vector<WallRange> wall_used_;
+  std::vector<WallRange> openings_;  // a flat's doorways (empty for one room: nothing changes)
+  bool interior_[4] = {false, false, false, false};
   const SynthConfig& cfg_;
   Rng& rng_;
   SynthScene& s_;
 };
+
+// The room's floor, wall and ceiling materials (layout.cpp): the walls' paint is returned for a flat's partitions.
+Vector3d RoomSurfaces(Rng& rng, SynthScene& s, LayoutBuilder& b);
+// Everything in a room once its shape is set (layout.cpp): wall details, doors and windows, the
+// groups of its kind, storage and posters.
+void FurnishRoom(const SynthConfig& cfg, Rng& rng, SynthScene& s, LayoutBuilder& b);
 
 }  // namespace metricsfm::synth
