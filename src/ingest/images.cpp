@@ -163,7 +163,8 @@ IngestResult IngestImages(const fs::path& dir, const IngestOptions& options) {
   for (const auto& f : files) {
     InputImage im;
     im.path = fs::absolute(f);
-    im.name = fs::relative(f, dir).generic_string();
+    // The name as the folder lists it: fs::relative would follow a link to its target's path.
+    im.name = f.lexically_relative(dir).generic_string();
     const std::string problem = ImageProblem(f, options);
     if (!problem.empty()) {
       result.warnings.push_back(f.string() + ": skipped, " + problem);

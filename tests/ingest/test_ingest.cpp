@@ -71,6 +71,21 @@ TEST(Ingest, RecursiveNamesAreRelativePaths) {
   EXPECT_EQ(r.images[0].name, "day1/x.png");
 }
 
+TEST(Ingest, LinksKeepTheirOwnNames) {
+  // A folder of links to photos elsewhere (a selection, a renamed set): each is the name the folder lists.
+  test::TempDir dir;
+  fs::create_directories(dir / "originals");
+  fs::create_directories(dir / "picked");
+  Noise(dir / "originals" / "IMG_0001.png", 32, 32, 1);
+  Noise(dir / "originals" / "IMG_0002.png", 32, 32, 2);
+  fs::create_symlink(dir / "originals" / "IMG_0002.png", dir / "picked" / "a.png");
+  fs::create_symlink(fs::path("..") / "originals" / "IMG_0001.png", dir / "picked" / "b.png");
+  const IngestResult r = IngestImages(dir / "picked");
+  ASSERT_EQ(r.images.size(), 2u);
+  EXPECT_EQ(r.images[0].name, "a.png");
+  EXPECT_EQ(r.images[1].name, "b.png");
+}
+
 TEST(Ingest, BadFolders) {
   test::TempDir dir;
   EXPECT_NE(IngestError(dir / "missing").find("not a folder of images"), std::string::npos);
