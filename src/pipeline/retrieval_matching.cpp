@@ -83,19 +83,11 @@ std::optional<Vocabulary> ReadVocabulary(const fs::path& file, const std::string
 DescriptorRows TrainingSample(const Database& db, const std::vector<std::uint32_t>& ids, const RetrievalOptions& opt) {
   const std::size_t per_image = (static_cast<std::size_t>(opt.training_descriptors) + ids.size() - 1) / ids.size();
   std::vector<DescriptorRows> parts;
-  Eigen::Index rows = 0;
   for (std::uint32_t id : ids) {
     const Descriptors d = db.ReadDescriptors(id);
     parts.push_back(UnitDescriptors(d, std::max<std::size_t>(1, (d.size() + per_image - 1) / per_image)));
-    rows += parts.back().rows();
   }
-  DescriptorRows sample(rows, 128);
-  Eigen::Index at = 0;
-  for (const auto& p : parts) {
-    sample.middleRows(at, p.rows()) = p;
-    at += p.rows();
-  }
-  return sample;
+  return StackRows(parts);
 }
 
 std::vector<WordBag> DescribeImages(const Database& db, const std::vector<std::uint32_t>& ids, const Vocabulary& v,

@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <algorithm>
 
+#include "metricsfm/error.hpp"
+
 namespace metricsfm {
 namespace {
 
@@ -75,6 +77,32 @@ void DotsPortable(const float* a, std::size_t na, const float* b, std::size_t nb
 }
 
 }  // namespace
+
+DescriptorRows UnitDescriptors(const Descriptors& d, std::size_t stride) {
+  if (d.size() > 0 && d.cols != 128) throw Error(ErrorKind::kBadInput, "descriptors are not 128-dimensional");
+  stride = std::max<std::size_t>(1, stride);
+  const std::size_t n = (d.size() + stride - 1) / stride;
+  DescriptorRows rows(static_cast<Eigen::Index>(n), 128);
+  for (std::size_t r = 0; r < n; ++r) {
+    const std::uint8_t* src = d.data.data() + r * stride * 128;
+    for (int c = 0; c < 128; ++c) rows(static_cast<Eigen::Index>(r), c) = static_cast<float>(src[c]);
+    const float norm = rows.row(static_cast<Eigen::Index>(r)).norm();
+    if (norm > 0) rows.row(static_cast<Eigen::Index>(r)) /= norm;
+  }
+  return rows;
+}
+
+DescriptorRows StackRows(const std::vector<DescriptorRows>& parts) {
+  Eigen::Index rows = 0;
+  for (const auto& p : parts) rows += p.rows();
+  DescriptorRows out(rows, 128);
+  Eigen::Index at = 0;
+  for (const auto& p : parts) {
+    out.middleRows(at, p.rows()) = p;
+    at += p.rows();
+  }
+  return out;
+}
 
 bool DescriptorDotsUseAvx2() {
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");

@@ -42,7 +42,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> SequentialPairs(const std::
 namespace {
 
 struct ImageFeatures {
-  Eigen::Matrix<float, Eigen::Dynamic, 128, Eigen::RowMajor> descriptors;  // unit rows
+  DescriptorRows descriptors;  // unit rows
   std::vector<cv::Point2f> points;  // COLMAP pixel convention
   std::uint32_t camera_id = 0;
 };
@@ -185,12 +185,7 @@ MatchStats MatchAndVerify(Database& db, const std::vector<std::pair<std::uint32_
       for (std::size_t n = 0; n < k.size(); ++n)
         f.points.emplace_back(k.data[n * static_cast<std::size_t>(k.cols)], k.data[n * static_cast<std::size_t>(k.cols) + 1]);
       if (d.cols != 128) throw Error(ErrorKind::kBadInput, db.path().string() + ": descriptors of image " + std::to_string(id) + " are not 128-dimensional");
-      f.descriptors.resize(static_cast<Eigen::Index>(d.size()), 128);
-      for (std::size_t n = 0; n < d.size(); ++n) {
-        for (int c = 0; c < 128; ++c) f.descriptors(static_cast<Eigen::Index>(n), c) = d.data[n * 128 + static_cast<std::size_t>(c)];
-        const float norm = f.descriptors.row(static_cast<Eigen::Index>(n)).norm();
-        if (norm > 0) f.descriptors.row(static_cast<Eigen::Index>(n)) /= norm;
-      }
+      f.descriptors = UnitDescriptors(d);
       f.camera_id = camera_of.count(id) ? camera_of[id] : 0;
       features.emplace(id, std::move(f));
     }

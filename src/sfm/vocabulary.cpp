@@ -12,20 +12,6 @@
 
 namespace metricsfm {
 
-DescriptorRows UnitDescriptors(const Descriptors& d, std::size_t stride) {
-  if (d.size() > 0 && d.cols != 128) throw Error(ErrorKind::kBadInput, "descriptors are not 128-dimensional");
-  stride = std::max<std::size_t>(1, stride);
-  const std::size_t n = (d.size() + stride - 1) / stride;
-  DescriptorRows rows(static_cast<Eigen::Index>(n), 128);
-  for (std::size_t r = 0; r < n; ++r) {
-    const std::uint8_t* src = d.data.data() + r * stride * 128;
-    for (int c = 0; c < 128; ++c) rows(static_cast<Eigen::Index>(r), c) = static_cast<float>(src[c]);
-    const float norm = rows.row(static_cast<Eigen::Index>(r)).norm();
-    if (norm > 0) rows.row(static_cast<Eigen::Index>(r)) /= norm;
-  }
-  return rows;
-}
-
 std::vector<int> NearestCentres(const DescriptorRows& centres, const DescriptorRows& rows, int threads) {
   std::vector<int> out(static_cast<std::size_t>(rows.rows()), -1);
   if (centres.rows() == 0) return out;

@@ -151,18 +151,8 @@ TEST(Retrieval, ImagesOfOneRoomAreMostSimilarToEachOther) {
   ExtractFeatures(jobs, db, fo);
   RetrievalOptions opt;
   std::vector<DescriptorRows> rows;
-  Eigen::Index total = 0;
-  for (const auto& j : jobs) {
-    rows.push_back(UnitDescriptors(db.ReadDescriptors(j.image_id)));
-    total += rows.back().rows();
-  }
-  DescriptorRows sample(total, 128);
-  Eigen::Index at = 0;
-  for (const auto& r : rows) {
-    sample.middleRows(at, r.rows()) = r;
-    at += r.rows();
-  }
-  Vocabulary v = TrainVocabulary(sample, opt);
+  for (const auto& j : jobs) rows.push_back(UnitDescriptors(db.ReadDescriptors(j.image_id)));
+  Vocabulary v = TrainVocabulary(StackRows(rows), opt);
   std::vector<WordBag> bags;
   for (const auto& r : rows) bags.push_back(CountWords(AssignWords(v, r, 2)));
   SetInverseFrequencies(v, bags);

@@ -12,11 +12,11 @@
 
 #include "metricsfm/io/database.hpp"
 #include "metricsfm/options.hpp"
+#include "metricsfm/sfm/descriptor_dots.hpp"
 
 namespace metricsfm {
 
 using ImagePairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
-using DescriptorRows = Eigen::Matrix<float, Eigen::Dynamic, 128, Eigen::RowMajor>;
 
 struct RetrievalOptions {
   int neighbours = 20;               // each image matched with its k most similar (--retrieval-neighbours)
@@ -42,10 +42,6 @@ struct Vocabulary {
   std::vector<float> idf;          // log(images / images holding the word), one per word
   std::uint64_t trained_on = 0;    // descriptors in the k-means sample
 };
-
-// Unit-length rows from COLMAP's stored descriptors (uint8 RootSIFT, or plain SIFT, whose
-// L2-normalised rows are what either matcher compares). Every `stride`-th row when stride > 1.
-DescriptorRows UnitDescriptors(const Descriptors& d, std::size_t stride = 1);
 
 // Index of the nearest of `centres` for each row.
 std::vector<int> NearestCentres(const DescriptorRows& centres, const DescriptorRows& rows, int threads);
