@@ -52,11 +52,15 @@ void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
   cmd->add_flag("--force", o.force, "Redo stages whose outputs exist; replace a workspace of another scene");
   cmd->add_option("--matcher", c.matcher,
                   "Image pairs: auto (exhaustive up to 80 photos, retrieval beyond, sequential for a video), exhaustive, "
-                  "sequential (ordered captures) or retrieval (each image with its most similar ones)")
+                  "sequential (ordered captures, loops closed by retrieval) or retrieval (each image with its most similar ones)")
       ->check(CLI::IsMember({"auto", "exhaustive", "sequential", "retrieval"}))
       ->capture_default_str();
   cmd->add_option("--retrieval-neighbours", o.retrieval.neighbours,
                   "Retrieval: each image is matched with this many most similar images (1 to 1000)")
+      ->capture_default_str();
+  cmd->add_option("--loop-neighbours", o.retrieval.loop_neighbours,
+                  "Sequential pairs (a video): each image is also matched with this many most similar images outside "
+                  "its sequential window, to close loops (0 to 1000; 0: sequential pairs only)")
       ->capture_default_str();
   cmd->add_option("--matching-backend", c.matching_backend, "ours (OpenCV FLANN + RANSAC) or colmap (its CPU matchers)")
       ->check(CLI::IsMember({"ours", "colmap"}))

@@ -2,11 +2,13 @@
 // features (cached in WS/vocabulary.bin for the same features and options), each image's bag of
 // words, its k most similar images plus its capture neighbours (video order, or EXIF time when
 // every photo has one), then rounds that try the most similar pairs between the pieces that
-// verification left apart.
+// verification left apart. Sequential pairing (a video) uses the same similarities to close loops:
+// each image also with its most similar images beyond the sequential window.
 #include <algorithm>
 #include <cstring>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/atomic_file.hpp"
@@ -130,17 +132,10 @@ ImagePairs VerifiedPairs(const Database& db) {
   return out;
 }
 
-}  // namespace
-
-RetrievalFigures MatchWithRetrieval(SparseRun& run, const IngestResult& in, const std::string& fp_features) {
-  RetrievalFigures fig;
+// Every image's similarity to every other, from the cached vocabulary or one trained now.
+Eigen::MatrixXf Similarities(SparseRun& run, const Database& db, const std::vector<std::uint32_t>& ids,
+                             const std::string& fp_features, RetrievalFigures& fig) {
   const RetrievalOptions& opt = run.opt.retrieval;
-  Database db(run.ws.database());
-  db.ClearMatches();
-  const std::vector<DatabaseImage> images = db.ReadImages();
-  std::vector<std::uint32_t> ids;
-  for (const auto& im : images) ids.push_back(im.image_id);
-
   const Stopwatch clock;
   OptionList vocab_options;
   vocab_options.Add("branching", opt.branching).Add("training_descriptors", opt.training_descriptors);
@@ -161,21 +156,60 @@ RetrievalFigures MatchWithRetrieval(SparseRun& run, const IngestResult& in, cons
   fig.vocabulary_seconds = clock.Seconds();
   std::vector<WordBag> bags = DescribeImages(db, ids, vocabulary, opt, run.threads);
   SetInverseFrequencies(vocabulary, bags);
-  const Eigen::MatrixXf similarity = BagSimilarities(bags, static_cast<int>(vocabulary.words.rows()));
+  Eigen::MatrixXf similarity = BagSimilarities(bags, static_cast<int>(vocabulary.words.rows()));
   fig.retrieval_seconds = clock.Seconds();
+  return similarity;
+}
 
-  const std::vector<std::uint32_t> order = CaptureOrder(run, in, images);
+std::size_t CountVerified(const Database& db, const ImagePairs& pairs) {
+  std::map<std::uint64_t, int> rows;
+  for (const auto& [pair_id, n] : db.TwoViewGeometryPairs()) rows[pair_id] = n;
+  std::size_t verified = 0;
+  for (const auto& [a, b] : pairs) {
+    const auto it = rows.find(ImagePairToPairId(a, b));
+    verified += it != rows.end() && it->second > 0;
+  }
+  return verified;
+}
+
+}  // namespace
+
+RetrievalFigures MatchWithRetrieval(SparseRun& run, const IngestResult& in, const std::string& fp_features,
+                                    MatcherKind kind) {
+  RetrievalFigures fig;
+  const RetrievalOptions& opt = run.opt.retrieval;
+  Database db(run.ws.database());
+  db.ClearMatches();
+  const std::vector<DatabaseImage> images = db.ReadImages();
+  std::vector<std::uint32_t> ids;
+  for (const auto& im : images) ids.push_back(im.image_id);  // name order, as ingested
+  const Eigen::MatrixXf similarity = Similarities(run, db, ids, fp_features, fig);
+
   const bool video = !run.opt.video.empty();
-  const ImagePairs capture = order.empty() ? ImagePairs{}
-                           : video ? SequentialPairs(order, run.opt.sequential_overlap, true)
-                                   : SequentialPairs(order, opt.capture_neighbours, false);
-  const ImagePairs similar = MostSimilarPairs(similarity, ids, opt.neighbours);
+  ImagePairs capture, similar;
+  if (kind == MatcherKind::kSequential) {
+    // The order is the names' (a video's keyframes are named by time): rows of `similarity` as they are.
+    capture = SequentialPairs(ids, run.opt.sequential_overlap, true);
+    const std::set<std::pair<std::uint32_t, std::uint32_t>> sequential(capture.begin(), capture.end());
+    for (const auto& p : LoopPairs(similarity, ids, opt.loop_neighbours, run.opt.sequential_overlap))
+      if (!sequential.count(p)) similar.push_back(p);
+  } else {
+    const std::vector<std::uint32_t> order = CaptureOrder(run, in, images);
+    capture = order.empty() ? ImagePairs{}
+            : video ? SequentialPairs(order, run.opt.sequential_overlap, true)
+                    : SequentialPairs(order, opt.capture_neighbours, false);
+    similar = MostSimilarPairs(similarity, ids, opt.neighbours);
+  }
   ImagePairs tried = UnionOfPairs({capture, similar});
   fig.capture_pairs = capture.size();
   fig.retrieval_pairs = tried.size() - capture.size();
   MatchOptions mo = run.opt.match;
   mo.threads = run.threads;
   MatchAndVerify(db, tried, mo);
+  if (kind == MatcherKind::kSequential) {
+    fig.loop_pairs = fig.retrieval_pairs;
+    fig.loop_verified_pairs = CountVerified(db, similar);
+  }
 
   std::vector<int> piece = ConnectedPieces(ids, VerifiedPairs(db));
   for (int round = 0; round < opt.bridge_rounds; ++round) {
@@ -190,8 +224,9 @@ RetrievalFigures MatchWithRetrieval(SparseRun& run, const IngestResult& in, cons
   return fig;
 }
 
-// COLMAP's own: a vocabulary tree built from this database (WS/vocab_tree.bin), then its matcher.
-void MatchWithColmapVocabTree(SparseRun& run) {
+// COLMAP's own: a vocabulary tree built from this database (WS/vocab_tree.bin), then its
+// vocab_tree_matcher, or its sequential matcher with loop detection over the tree.
+void MatchWithColmapVocabTree(SparseRun& run, int loop_images) {
   {
     Database db(run.ws.database());
     db.ClearMatches();
@@ -204,11 +239,21 @@ void MatchWithColmapVocabTree(SparseRun& run) {
                   std::to_string(run.opt.retrieval.branching * run.opt.retrieval.branching)},
                  run.run_opts);
   fs::rename(tmp, tree);
-  run.colmap.Run("matching", "vocab_tree_matcher",
-                 {"--database_path", db_path, "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads",
-                  std::to_string(run.threads), "--VocabTreeMatching.vocab_tree_path", tree.string(),
-                  "--VocabTreeMatching.num_images", std::to_string(run.opt.retrieval.neighbours + 1)},
-                 run.run_opts);
+  const std::string threads = std::to_string(run.threads);
+  if (loop_images > 0)
+    run.colmap.Run("matching", "sequential_matcher",
+                   {"--database_path", db_path, "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", threads,
+                    "--SequentialMatching.overlap", std::to_string(run.opt.sequential_overlap),
+                    "--SequentialMatching.quadratic_overlap", "1", "--SequentialMatching.loop_detection", "1",
+                    "--SequentialMatching.loop_detection_period", "1", "--SequentialMatching.loop_detection_num_images",
+                    std::to_string(loop_images), "--SequentialMatching.vocab_tree_path", tree.string()},
+                   run.run_opts);
+  else
+    run.colmap.Run("matching", "vocab_tree_matcher",
+                   {"--database_path", db_path, "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", threads,
+                    "--VocabTreeMatching.vocab_tree_path", tree.string(), "--VocabTreeMatching.num_images",
+                    std::to_string(run.opt.retrieval.neighbours + 1)},
+                   run.run_opts);
 }
 
 }  // namespace metricsfm

@@ -132,7 +132,10 @@ std::string RunMatching(SparseRun& run, const IngestResult& in, const std::strin
   OptionList options;
   options.Add("matcher", MatcherKindName(kind)).Add("backend", MatchingBackendName(opt.matching_backend));
   options.Add("sequential_overlap", opt.sequential_overlap).Append("match", opt.match.ToList());
-  if (kind == MatcherKind::kRetrieval) options.Append("retrieval", opt.retrieval.ToList());
+  // Sequential pairs close loops by retrieval unless --loop-neighbours 0.
+  const bool loops = kind == MatcherKind::kSequential && opt.retrieval.loop_neighbours > 0;
+  if (kind == MatcherKind::kRetrieval || loops) options.Append("retrieval", opt.retrieval.ToList());
+  if (loops) options.Add("loop_neighbours", opt.retrieval.loop_neighbours);
   const std::string fp = Fingerprint(fp_features + "|match:" + options.Text());
   if (run.ws.StageDone("matching", fp)) {
     run.summary.stages_skipped.push_back("matching");
@@ -141,8 +144,9 @@ std::string RunMatching(SparseRun& run, const IngestResult& in, const std::strin
   run.ws.ClearStage("matching");
   const Stopwatch clock;
   RetrievalFigures retrieval;
-  if (kind == MatcherKind::kRetrieval && ours) retrieval = MatchWithRetrieval(run, in, fp_features);
+  if ((kind == MatcherKind::kRetrieval || loops) && ours) retrieval = MatchWithRetrieval(run, in, fp_features, kind);
   else if (kind == MatcherKind::kRetrieval) MatchWithColmapVocabTree(run);
+  else if (loops) MatchWithColmapVocabTree(run, opt.retrieval.loop_neighbours);
   else if (ours) MatchWithOurs(run, kind);
   else MatchWithColmap(run, kind);
   const Database db(run.ws.database());
@@ -152,7 +156,10 @@ std::string RunMatching(SparseRun& run, const IngestResult& in, const std::strin
       {"seconds", clock.Seconds()}, {"pairs", static_cast<double>(db.NumRows("matches"))},
       {"verified_pairs", static_cast<double>(verified)}, {"colmap_matcher", ours ? 0.0 : 1.0},
       {"sequential", kind == MatcherKind::kSequential ? 1.0 : 0.0}, {"retrieval", kind == MatcherKind::kRetrieval ? 1.0 : 0.0}};
-  if (kind == MatcherKind::kRetrieval && ours) {
+  if ((kind == MatcherKind::kRetrieval || loops) && ours) {
+    if (loops)
+      figures.insert(figures.end(), {{"loop_pairs", static_cast<double>(retrieval.loop_pairs)},
+                                     {"loop_verified_pairs", static_cast<double>(retrieval.loop_verified_pairs)}});
     figures.insert(figures.end(), {{"vocabulary_words", static_cast<double>(retrieval.words)},
                                    {"vocabulary_cached", retrieval.vocabulary_cached ? 1.0 : 0.0},
                                    {"vocabulary_seconds", retrieval.vocabulary_seconds},

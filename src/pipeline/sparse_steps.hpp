@@ -24,13 +24,17 @@ struct SparseRun {
 // What retrieval pairing did, for report.json's matching entry.
 struct RetrievalFigures {
   std::size_t words = 0, capture_pairs = 0, retrieval_pairs = 0, bridge_pairs = 0, pieces = 0;
+  std::size_t loop_pairs = 0, loop_verified_pairs = 0;  // sequential pairing's loop closure
   bool vocabulary_cached = false;
   double vocabulary_seconds = 0, retrieval_seconds = 0;
 };
 // Retrieval pairs matched and verified with our matcher (retrieval_matching.cpp), or COLMAP's
-// vocabulary tree and vocab_tree_matcher.
-RetrievalFigures MatchWithRetrieval(SparseRun& run, const IngestResult& in, const std::string& fp_features);
-void MatchWithColmapVocabTree(SparseRun& run);
+// vocabulary tree and vocab_tree_matcher. `kind` kRetrieval: capture neighbours and the most
+// similar images; kSequential: sequential pairs and loop-closure pairs beyond their window.
+RetrievalFigures MatchWithRetrieval(SparseRun& run, const IngestResult& in, const std::string& fp_features,
+                                    MatcherKind kind);
+// `loop_images` > 0: COLMAP's sequential matcher with its loop detection over the same tree.
+void MatchWithColmapVocabTree(SparseRun& run, int loop_images = 0);
 
 // Each returns its fingerprint, or the model it adopted into WS/sparse.
 std::string RunMatching(SparseRun& run, const IngestResult& in, const std::string& fp_features);

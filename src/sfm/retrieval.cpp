@@ -81,6 +81,17 @@ ImagePairs MostSimilarPairs(const Eigen::MatrixXf& sim, const std::vector<std::u
   return UnionOfPairs({pairs});
 }
 
+ImagePairs LoopPairs(const Eigen::MatrixXf& sim, const std::vector<std::uint32_t>& order, int k, int window) {
+  // The window's similarities set to 0, so that the nearest-k rule only reaches beyond it.
+  Eigen::MatrixXf far = sim;
+  const auto n = static_cast<Eigen::Index>(order.size());
+  if (far.rows() != n || far.cols() != n) throw Error(ErrorKind::kInternal, "similarity matrix does not match the image order");
+  const auto w = static_cast<Eigen::Index>(std::max(0, window));
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = std::max<Eigen::Index>(0, i - w); j <= std::min(n - 1, i + w); ++j) far(i, j) = 0.f;
+  return MostSimilarPairs(far, order, k);
+}
+
 std::vector<int> ConnectedPieces(const std::vector<std::uint32_t>& ids, const ImagePairs& verified) {
   std::map<std::uint32_t, std::size_t> index;
   for (std::size_t i = 0; i < ids.size(); ++i) index[ids[i]] = i;
@@ -153,6 +164,7 @@ void RetrievalOptions::Check() const {
   CheckRange("RetrievalOptions.max_features", max_features, 16, 1 << 20);
   CheckRange("RetrievalOptions.bridge_pairs", bridge_pairs, 0, 100000);
   CheckRange("RetrievalOptions.bridge_rounds", bridge_rounds, 0, 100);
+  CheckRange("--loop-neighbours", loop_neighbours, 0, 1000);
   CheckThreads("--threads", threads);
 }
 

@@ -3,6 +3,7 @@
 
 #include <exiv2/exiv2.hpp>
 #include <fstream>
+#include <map>
 #include <random>
 #include <algorithm>
 #include <nlohmann/json.hpp>
@@ -71,6 +72,7 @@ TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
   // Another option reruns from the stage it affects; here COLMAP's own sequential matcher.
   opt.matcher = MatcherKind::kSequential;
   opt.matching_backend = MatchingBackend::kColmap;
+  opt.retrieval.loop_neighbours = 0;  // COLMAP's loop detection would first build its vocabulary tree (minutes)
   const SparseSummary seq = RunSparse(opt, ws);
   EXPECT_EQ(seq.stages_run, (std::vector<std::string>{"matching", "mapping"}));
   EXPECT_GE(seq.registered, 15u) << "sequential pairs only: weaker than exhaustive on a loop, but a model";
@@ -138,6 +140,41 @@ TEST(Reconstruct, RetrievalPairsRegisterAShuffledRoomWithAFractionOfThePairs) {
   }
   EXPECT_EQ(RunSparse(opt, ws).registered, 30u);
   EXPECT_EQ(matching()["capture_pairs"], 29 + 28 + 27.0);
+}
+
+// The widest gap in name order that a verified pair spans.
+std::size_t WidestVerifiedGap(const Workspace& ws) {
+  const Database db(ws.database());
+  std::map<std::uint32_t, std::size_t> place;
+  for (const auto& im : db.ReadImages()) place[im.image_id] = place.size();  // name order
+  std::size_t widest = 0;
+  for (const auto& [pair_id, rows] : db.TwoViewGeometryPairs()) {
+    const auto [a, b] = PairIdToImagePair(pair_id);
+    const std::size_t pa = place.at(a), pb = place.at(b);
+    if (rows > 0) widest = std::max(widest, pa > pb ? pa - pb : pb - pa);
+  }
+  return widest;
+}
+
+TEST(Reconstruct, SequentialPairsCloseTheWalksLoopByRetrieval) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  DemoRoom(dir.path());  // a walk round the room: its last photos look where its first ones did
+  SparseOptions opt = DemoRoomOptions(dir.path());
+  opt.matcher = MatcherKind::kSequential;
+  Workspace ws(dir / "ws");
+  EXPECT_EQ(RunSparse(opt, ws).registered, 30u);
+  const auto m = nlohmann::json::parse(ReadFileToString(ws.report()))["stages"]["matching"];
+  EXPECT_EQ(m["sequential"], 1.0);
+  EXPECT_LE(m["loop_pairs"].get<double>(), 30 * 5.0) << "at most k loop pairs an image";
+  EXPECT_GT(m["loop_verified_pairs"].get<double>(), 0.0);
+  // Overlap 10 with doubling steps reaches 20 places; a loop pair joins the walk's end to its start.
+  EXPECT_GE(WidestVerifiedGap(ws), 25u);
+
+  opt.retrieval.loop_neighbours = 0;
+  EXPECT_EQ(RunSparse(opt, ws).stages_run, (std::vector<std::string>{"matching", "mapping"}));
+  EXPECT_LE(WidestVerifiedGap(ws), 20u) << "sequential pairs alone never reach round the loop";
+  EXPECT_FALSE(nlohmann::json::parse(ReadFileToString(ws.report()))["stages"]["matching"].contains("loop_pairs"));
 }
 
 TEST(Reconstruct, KnownCalibrationIsUsedAndKeptFixed) {

@@ -122,6 +122,27 @@ TEST(Retrieval, PiecesAndThePairsThatMightJoinThem) {
   EXPECT_EQ(UnionOfPairs({{{2, 1}, {1, 2}}, {{3, 3}, {1, 3}}}), (ImagePairs{{1, 2}, {1, 3}}));
 }
 
+TEST(Retrieval, LoopPairsReachOnlyBeyondTheSequentialWindow) {
+  // Twelve frames of a loop: each most similar to its neighbours in time, and frames 0-1 to 10-11
+  // (the loop's end sees its start) a little less so.
+  const int n = 12;
+  std::vector<std::uint32_t> order;
+  for (int i = 0; i < n; ++i) order.push_back(static_cast<std::uint32_t>(100 + i));
+  Eigen::MatrixXf s = Eigen::MatrixXf::Zero(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (i != j && std::abs(i - j) <= 3) s(i, j) = 0.9f - 0.1f * static_cast<float>(std::abs(i - j));
+  auto set = [&](int i, int j, float v) { s(i, j) = s(j, i) = v; };
+  set(0, 11, 0.5f);
+  set(1, 10, 0.4f);
+  set(0, 5, 0.05f);  // faint, but beyond the window: the only candidate frame 5 has
+  const ImagePairs loops = LoopPairs(s, order, 1, 3);
+  EXPECT_EQ(loops, (ImagePairs{{100, 111}, {101, 110}, {100, 105}}));
+  for (const auto& [a, b] : LoopPairs(s, order, 5, 3)) EXPECT_GT(b - a, 3u) << a << "-" << b << " is inside the window";
+  EXPECT_TRUE(LoopPairs(s, order, 2, 11).empty()) << "a window of the whole sequence leaves nothing";
+  EXPECT_TRUE(LoopPairs(s, order, 0, 3).empty());
+}
+
 TEST(Retrieval, ImagesOfOneRoomAreMostSimilarToEachOther) {
   test::TempDir dir;
   Database db(dir / "db.db");

@@ -29,6 +29,9 @@ struct RetrievalOptions {
   int max_features = 4096;           // per image when building its bag (an even subsample beyond)
   int bridge_pairs = 10;             // per separate piece and round, the most similar pairs out of it
   int bridge_rounds = 3;
+  // Loop closure for sequential pairing (a video, or photos in capture order): each image with its
+  // k most similar images outside its sequential window (--loop-neighbours; 0: sequential pairs only).
+  int loop_neighbours = 5;
   int threads = 0;
 
   void Check() const;         // kUsage naming the flag
@@ -65,6 +68,11 @@ Eigen::MatrixXf BagSimilarities(const std::vector<WordBag>& bags, int words);
 // Each image with its k most similar others (similarity > 0), as (smaller, larger) id pairs,
 // without repeats, in a deterministic order. ids[i] names row i of `similarity`.
 ImagePairs MostSimilarPairs(const Eigen::MatrixXf& similarity, const std::vector<std::uint32_t>& ids, int k);
+
+// Loop closure: each image with its k most similar others (similarity > 0) among those more than
+// `window` places from it in `order` (row i of `similarity` is order[i]'s image), where sequential
+// pairs never reach; (smaller, larger) id pairs without repeats.
+ImagePairs LoopPairs(const Eigen::MatrixXf& similarity, const std::vector<std::uint32_t>& order, int k, int window);
 
 // Connected pieces of the graph whose edges are `verified` pairs: piece index of each id in `ids`.
 std::vector<int> ConnectedPieces(const std::vector<std::uint32_t>& ids, const ImagePairs& verified);
