@@ -17,6 +17,8 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kStep = 0.02;       // metres between the track's points
 constexpr double kApproach = 0.75;   // metres from a partition's face where the walk lines up with its doorway
 constexpr double kTurn = 0.6;        // metres either side over which the look direction is averaged
+constexpr double kGaze = 1.5;        // metres beyond a doorway that a walker heading for it looks at
+constexpr double kLead = 1.5;        // metres of the loop before a doorway over which the look turns to it
 
 double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
 
@@ -74,14 +76,21 @@ class FlatWalk {
     points.push_back(p);
     yaws.push_back(yaw);
   }
-  // Round room r's loop from angle a0 to a1, looking into the room.
-  void Arc(int r, double a0, double a1) {
+  // Round room r's loop from angle a0 to a1, looking into the room; where the loop leads to a
+  // doorway, its last kLead metres turn the look towards `gaze` (through the doorway).
+  void Arc(int r, double a0, double a1, const Vector2d* gaze = nullptr) {
     const RoomLoop& loop = loops_[static_cast<std::size_t>(r)];
     const double length = (a1 - a0) * std::max(loop.radii.x(), loop.radii.y());
     const int n = std::max(1, static_cast<int>(std::ceil(length / kStep)));
     for (int k = 1; k <= n; ++k) {
       const Vector2d p = loop.At(a0 + (a1 - a0) * k / n);
-      Add(p, Inward(r, p));
+      double yaw = Inward(r, p);
+      const double left = length * (n - k) / n;
+      if (gaze && left < kLead) {
+        const double w = 1 - left / kLead, to = std::atan2(gaze->y() - p.y(), gaze->x() - p.x());
+        yaw += w * w * (3 - 2 * w) * Wrap(to - yaw);
+      }
+      Add(p, yaw);
     }
   }
   // Straight on to q, looking where it goes.
@@ -90,10 +99,19 @@ class FlatWalk {
     const int n = static_cast<int>(std::ceil(d.norm() / kStep));
     for (int k = 1; k <= n; ++k) Add(from + d * k / n, std::atan2(d.y(), d.x()));
   }
+  // On to q, looking at `target` (a walker heading for a doorway looks through it, not along the wall).
+  void LineLookingAt(const Vector2d& q, const Vector2d& target) {
+    const Vector2d from = points.back(), d = q - from;
+    const int n = static_cast<int>(std::ceil(d.norm() / kStep));
+    for (int k = 1; k <= n; ++k) {
+      const Vector2d p = from + d * k / n, to = target - p;
+      Add(p, std::atan2(to.y(), to.x()));
+    }
+  }
   // The point in front of doorway k on room r's side, square to the opening.
-  Vector2d Approach(const SynthDoorway& d, int r) const {
+  Vector2d Approach(const SynthDoorway& d, int r, double beyond = kApproach) const {
     const Vector2d n = d.axis == 0 ? Vector2d(1, 0) : Vector2d(0, 1);
-    return d.center + (d.rooms[0] == r ? -1.0 : 1.0) * (d.thickness / 2 + kApproach) * n;
+    return d.center + (d.rooms[0] == r ? -1.0 : 1.0) * (d.thickness / 2 + beyond) * n;
   }
   // Round room r from `entry`, turning off through each doorway but the one it came in by when the
   // loop passes nearest it, and back to the loop after the rooms beyond.
@@ -112,19 +130,27 @@ class FlatWalk {
       const SynthDoorway& d = s_.doorways[static_cast<std::size_t>(k)];
       const int next = d.rooms[0] == r ? d.rooms[1] : d.rooms[0];
       const RoomLoop& there = loops_[static_cast<std::size_t>(next)];
-      Arc(r, a, entry + delta);
+      const Vector2d gaze = Approach(d, next, kGaze);
+      Arc(r, a, entry + delta, &gaze);
       a = entry + delta;
       const Vector2d here = points.back(), out = Approach(d, r), in = Approach(d, next);
       const double theta = there.Nearest(in);
-      Line(out);
+      LineLookingAt(out, gaze);
       Line(in);
       Line(there.At(theta));
       Visit(next, k, theta);
-      Line(in);
+      LineLookingAt(in, Approach(d, r, kGaze));
       Line(out);
       Line(here);
     }
-    Arc(r, a, entry + 2 * M_PI);
+    // Back round to where it came in, then out through that doorway.
+    if (parent < 0) {
+      Arc(r, a, entry + 2 * M_PI);
+    } else {
+      const SynthDoorway& d = s_.doorways[static_cast<std::size_t>(parent)];
+      const Vector2d gaze = Approach(d, d.rooms[0] == r ? d.rooms[1] : d.rooms[0], kGaze);
+      Arc(r, a, entry + 2 * M_PI, &gaze);
+    }
   }
 
   const SynthScene& s_;
@@ -185,9 +211,46 @@ void WalkPoses(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
   }
 }
 
-// Collection: each room's share of the photos by its floor area (largest remainders), in a random order.
+// A photo of room `r` from p, aimed at a point of the room at least the one-room collection's 1.5 m
+// away where the room allows.
+SynthCameraPose PhotoInRoom(const SynthConfig& cfg, Rng& rng, const SynthRoom& room, const Vector2d& p) {
+  const double reach = std::min(1.5, 0.5 * std::min(room.x1 - room.x0, room.y1 - room.y0));
+  Vector2d target = p;
+  for (int tries = 0; tries < 100 && (target - p).norm() < reach; ++tries) {
+    const Vector2d q(rng.Uniform(room.x0 + 0.2, room.x1 - 0.2), rng.Uniform(room.y0 + 0.2, room.y1 - 0.2));
+    if ((q - p).norm() > (target - p).norm()) target = q;
+  }
+  SynthCameraPose pose;
+  pose.center = Vector3d(p.x(), p.y(), rng.Uniform(cfg.min_camera_height, cfg.max_camera_height));
+  pose.R_cam_to_world = LookRotation(std::atan2(target.y() - p.y(), target.x() - p.x()),
+                                     rng.Uniform(cfg.min_pitch_deg, cfg.max_pitch_deg) * kDeg,
+                                     rng.Uniform(-1, 1) * cfg.roll_jitter_deg * kDeg);
+  return pose;
+}
+
+// A photo through doorway d from its side `from` (0 or 1): 0.5-1 m in front of the opening (in the
+// floor kept clear there), aimed
+// 1-3 m into the room beyond, as one shows how rooms join. Pitched at most 20 degrees down, so
+// that the room beyond fills the opening rather than the floor at one's feet.
+SynthCameraPose PhotoThroughDoorway(const SynthConfig& cfg, Rng& rng, const SynthDoorway& d, int from) {
+  const Vector2d n = (d.axis == 0 ? Vector2d(1, 0) : Vector2d(0, 1)) * (from == 0 ? 1.0 : -1.0);
+  const Vector2d t(-n.y(), n.x());
+  const Vector2d p = d.center - n * (d.thickness / 2 + rng.Uniform(0.5, 1.0)) + t * rng.Uniform(-0.3, 0.3);
+  const Vector2d target = d.center + n * (d.thickness / 2 + rng.Uniform(1.0, 3.0)) + t * rng.Uniform(-0.4, 0.4);
+  SynthCameraPose pose;
+  pose.center = Vector3d(p.x(), p.y(), rng.Uniform(cfg.min_camera_height, cfg.max_camera_height));
+  pose.R_cam_to_world = LookRotation(std::atan2(target.y() - p.y(), target.x() - p.x()),
+                                     rng.Uniform(cfg.min_pitch_deg, std::min(cfg.max_pitch_deg, 20.0)) * kDeg,
+                                     rng.Uniform(-1, 1) * cfg.roll_jitter_deg * kDeg);
+  return pose;
+}
+
+// Collection: a tenth of the photos (at least two from each side of each doorway) through the
+// doorways, the rest shared among the rooms by floor area (largest remainders); all in a random order.
 void CollectionPoses(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
-  const std::size_t n = s.rooms.size();
+  const std::size_t n = s.rooms.size(), sides = 2 * s.doorways.size();
+  const int through = std::min(cfg.num_images / 3, std::max(2 * static_cast<int>(sides), cfg.num_images / 10));
+  const int in_rooms = cfg.num_images - through;
   std::vector<double> area(n);
   for (std::size_t r = 0; r < n; ++r) area[r] = (s.rooms[r].x1 - s.rooms[r].x0) * (s.rooms[r].y1 - s.rooms[r].y0);
   const double total = std::accumulate(area.begin(), area.end(), 0.0);
@@ -195,33 +258,31 @@ void CollectionPoses(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
   std::vector<std::pair<double, std::size_t>> rest;
   int given = 0;
   for (std::size_t r = 0; r < n; ++r) {
-    const double share = cfg.num_images * area[r] / total;
+    const double share = in_rooms * area[r] / total;
     count[r] = static_cast<int>(share);
     given += count[r];
     rest.push_back({-(share - count[r]), r});
   }
   std::sort(rest.begin(), rest.end());
-  for (int k = 0; given < cfg.num_images; ++k, ++given) ++count[rest[static_cast<std::size_t>(k) % n].second];
+  for (int k = 0; given < in_rooms; ++k, ++given) ++count[rest[static_cast<std::size_t>(k) % n].second];
+  // Rooms as 0 .. n-1, doorway sides as -1 - side.
   std::vector<int> order;
   for (std::size_t r = 0; r < n; ++r) order.insert(order.end(), static_cast<std::size_t>(count[r]), static_cast<int>(r));
+  for (int k = 0; k < through; ++k) order.push_back(-1 - static_cast<int>(static_cast<std::size_t>(k) % sides));
   for (int i = static_cast<int>(order.size()) - 1; i > 0; --i) std::swap(order[static_cast<std::size_t>(i)], order[static_cast<std::size_t>(rng.UniformInt(0, i))]);
   for (int i = 0; i < cfg.num_images; ++i) {
-    const SynthRoom& room = s.rooms[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])];
-    const RoomLoop loop = MakeLoop(room);
-    const Vector2d p(rng.Uniform(loop.center.x() - loop.radii.x(), loop.center.x() + loop.radii.x()),
-                     rng.Uniform(loop.center.y() - loop.radii.y(), loop.center.y() + loop.radii.y()));
-    // A target in the same room, as far as the one-room collection's 1.5 m where the room allows.
-    const double reach = std::min(1.5, 0.5 * std::min(room.x1 - room.x0, room.y1 - room.y0));
-    Vector2d target = p;
-    for (int tries = 0; tries < 100 && (target - p).norm() < reach; ++tries) {
-      const Vector2d q(rng.Uniform(room.x0 + 0.2, room.x1 - 0.2), rng.Uniform(room.y0 + 0.2, room.y1 - 0.2));
-      if ((q - p).norm() > (target - p).norm()) target = q;
-    }
+    const int what = order[static_cast<std::size_t>(i)];
     SynthCameraPose pose;
-    pose.center = Vector3d(p.x(), p.y(), rng.Uniform(cfg.min_camera_height, cfg.max_camera_height));
-    pose.R_cam_to_world = LookRotation(std::atan2(target.y() - p.y(), target.x() - p.x()),
-                                       rng.Uniform(cfg.min_pitch_deg, cfg.max_pitch_deg) * kDeg,
-                                       rng.Uniform(-1, 1) * cfg.roll_jitter_deg * kDeg);
+    if (what < 0) {
+      const auto side = static_cast<std::size_t>(-1 - what);
+      pose = PhotoThroughDoorway(cfg, rng, s.doorways[side / 2], static_cast<int>(side % 2));
+    } else {
+      const SynthRoom& room = s.rooms[static_cast<std::size_t>(what)];
+      const RoomLoop loop = MakeLoop(room);
+      const Vector2d p(rng.Uniform(loop.center.x() - loop.radii.x(), loop.center.x() + loop.radii.x()),
+                       rng.Uniform(loop.center.y() - loop.radii.y(), loop.center.y() + loop.radii.y()));
+      pose = PhotoInRoom(cfg, rng, room, p);
+    }
     pose.name = FrameName(i, "img_");
     s.poses.push_back(pose);
   }

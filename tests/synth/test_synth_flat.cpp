@@ -259,10 +259,17 @@ TEST(SynthFlat, CamerasGoThroughEveryRoomClearOfWallsAndFurniture) {
     auto area = [](const SynthRoom& r) { return (r.x1 - r.x0) * (r.y1 - r.y0); };
     double total = 0;
     for (const SynthRoom& r : s.rooms) total += area(r);
+    // A collection: a tenth (at least two a side) through the doorways, from the side of the room
+    // they are taken in, the rest by floor area to within rounding.
+    const int sides = 2 * static_cast<int>(s.doorways.size()), through = std::max(2 * sides, 12);
+    std::vector<double> expected(s.rooms.size(), 0.0);
+    for (int k = 0; k < sides; ++k)
+      expected[static_cast<std::size_t>(s.doorways[static_cast<std::size_t>(k / 2)].rooms[k % 2])] +=
+          through / sides + (k < through % sides ? 1 : 0);
     for (std::size_t r = 0; r < s.rooms.size(); ++r) {
       EXPECT_GE(per_room[r], 5) << "room " << r;
-      if (cfg.path == CapturePath::kCollection) {  // by floor area, to within rounding
-        EXPECT_NEAR(per_room[r], 120 * area(s.rooms[r]) / total, 1.0) << "room " << r;
+      if (cfg.path == CapturePath::kCollection) {
+        EXPECT_NEAR(per_room[r], expected[r] + (120 - through) * area(s.rooms[r]) / total, 1.0) << "room " << r;
       }
     }
   }
@@ -286,6 +293,40 @@ TEST(SynthFlat, TheWalkLooksIntoTheRoomsAndAlongThePath) {
     }
     EXPECT_GE(far, 0.9 * static_cast<double>(s.poses.size()));
   }
+}
+
+TEST(SynthFlat, ApproachingADoorwayTheWalkLooksThroughIt) {
+  // Over the last 1.5 m of the walk before it crosses a doorway, most cameras see the opening's
+  // middle: a walker looks where he goes, so the rooms either side share a view (looking along the
+  // partition, the pictures of the two rooms share nothing and the model splits there).
+  int near = 0, seeing = 0;
+  for (std::uint64_t seed = 1; seed <= 16; seed += 3) {
+    SynthConfig cfg = FlatConfig(seed);
+    cfg.path = CapturePath::kWalk;
+    cfg.num_images = 800;
+    const SynthScene s = GenerateScene(cfg);
+    const double half_width = std::tan(0.5 * cfg.hfov_deg * M_PI / 180);
+    for (std::size_t i = 1; i < s.poses.size(); ++i) {
+      if (s.poses[i].room == s.poses[i - 1].room) continue;
+      const SynthDoorway* crossed = nullptr;
+      for (const SynthDoorway& d : s.doorways)
+        if ((d.rooms[0] == s.poses[i].room && d.rooms[1] == s.poses[i - 1].room) ||
+            (d.rooms[1] == s.poses[i].room && d.rooms[0] == s.poses[i - 1].room))
+          crossed = &d;
+      ASSERT_NE(crossed, nullptr);
+      const Eigen::Vector3d door(crossed->center.x(), crossed->center.y(), 1.0);
+      double walked = 0;
+      for (std::size_t j = i - 1; j > 0 && walked < 1.5; walked += (s.poses[j].center - s.poses[j - 1].center).head<2>().norm(), --j) {
+        const Eigen::Vector3d& c = s.poses[j].center;
+        if (std::abs(c[crossed->axis] - door[crossed->axis]) < crossed->thickness / 2 + 0.2) continue;  // in the opening
+        const Eigen::Vector3d v = s.poses[j].R_cam_to_world.transpose() * (door - c);
+        ++near;
+        seeing += v.z() > 0 && std::abs(v.x() / v.z()) < half_width;
+      }
+    }
+  }
+  ASSERT_GT(near, 100);
+  EXPECT_GE(seeing, 0.8 * near) << seeing << " of " << near;
 }
 
 TEST(SynthFlat, VideoWalksThroughTheDoorwaysAtWalkingSpeed) {
