@@ -19,6 +19,7 @@ struct ReconstructCommand {
   DenseOptions dense;
   std::string matcher = MatcherKindName(SparseOptions{}.matcher);
   std::string matching_backend = MatchingBackendName(SparseOptions{}.matching_backend);
+  std::string mapper = MapperKindName(SparseOptions{}.mapper);
   std::string dense_backend = "auto";
   bool sparse_only = false;  // reconstruct --sparse-only
 
@@ -29,6 +30,7 @@ struct ReconstructCommand {
     g.Check();
     sparse.matcher = ParseMatcherKind(matcher);
     sparse.matching_backend = ParseMatchingBackend(matching_backend);
+    sparse.mapper = ParseMapperKind(mapper);
     sparse.threads = dense.threads = g.threads;
     sparse.colmap = dense.colmap = g.colmap;
     sparse.verbose = dense.verbose = g.verbose;
@@ -64,6 +66,13 @@ void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
       ->capture_default_str();
   cmd->add_option("--matching-backend", c.matching_backend, "ours (OpenCV FLANN + RANSAC) or colmap (its CPU matchers)")
       ->check(CLI::IsMember({"ours", "colmap"}))
+      ->capture_default_str();
+  cmd->add_option("--mapper", c.mapper,
+                  "COLMAP's mapper: auto (incremental up to 1000 images, hierarchical beyond), incremental or "
+                  "hierarchical (clusters of at most --mapper-leaf-images mapped side by side, then merged)")
+      ->check(CLI::IsMember({"auto", "incremental", "hierarchical"}))
+      ->capture_default_str();
+  cmd->add_option("--mapper-leaf-images", o.leaf_images, "Hierarchical mapper: images in a cluster at most (10 or more)")
       ->capture_default_str();
   cmd->add_option("--max-features", o.features.max_features, "SIFT features per image (100 to 100000)")
       ->capture_default_str();

@@ -62,8 +62,9 @@ std::pair<std::size_t, Reconstruction> AdoptModels(const Workspace& ws) {
   return {models.size(), ReadModel(ws.sparse_model())};
 }
 
-// `colmap mapper` into WS/sparse.tmp; COLMAP's failure to start a model is the input's fault.
-void RunColmapMapper(SparseRun& run, std::size_t images, const fs::path& images_dir) {
+// `colmap mapper` (or `hierarchical_mapper`) into WS/sparse.tmp; COLMAP's failure to start a
+// model is the input's fault.
+void RunColmapMapper(SparseRun& run, std::size_t images, const fs::path& images_dir, MapperKind kind) {
   const fs::path tmp = run.ws.sparse_tmp();
   fs::remove_all(tmp);
   fs::create_directories(tmp);
@@ -73,13 +74,20 @@ void RunColmapMapper(SparseRun& run, std::size_t images, const fs::path& images_
     no_initial_pair = no_initial_pair || line.find("failed to create sparse model") != std::string::npos;
   };
   const bool fixed = run.opt.fix_intrinsics;
+  const std::string threads = std::to_string(run.threads);
+  std::vector<std::string> args = {"--database_path", run.ws.database().string(), "--image_path",
+                                   fs::absolute(images_dir).string(), "--output_path", tmp.string(),
+                                   "--Mapper.ba_refine_focal_length", fixed ? "0" : "1",
+                                   "--Mapper.ba_refine_principal_point", "0",
+                                   "--Mapper.ba_refine_extra_params", fixed ? "0" : "1"};
+  if (kind == MapperKind::kHierarchical)
+    // One thread a cluster: the clusters run side by side, as many as there are threads.
+    args.insert(args.end(), {"--num_workers", threads, "--leaf_max_num_images", std::to_string(run.opt.leaf_images),
+                             "--Mapper.num_threads", "1"});
+  else
+    args.insert(args.end(), {"--Mapper.num_threads", threads});
   try {
-    run.colmap.Run("mapping", "mapper",
-                   {"--database_path", run.ws.database().string(), "--image_path", fs::absolute(images_dir).string(),
-                    "--output_path", tmp.string(), "--Mapper.num_threads", std::to_string(run.threads),
-                    "--Mapper.ba_refine_focal_length", fixed ? "0" : "1", "--Mapper.ba_refine_principal_point", "0",
-                    "--Mapper.ba_refine_extra_params", fixed ? "0" : "1"},
-                   map_opts);
+    run.colmap.Run("mapping", kind == MapperKind::kHierarchical ? "hierarchical_mapper" : "mapper", args, map_opts);
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::kExternalTool || !no_initial_pair) throw;
     throw Error(ErrorKind::kReconstructionFailed,
@@ -115,6 +123,22 @@ const char* MatcherKindName(MatcherKind kind) {
   return "auto";
 }
 
+MapperKind ParseMapperKind(const std::string& name, const std::string& flag) {
+  if (name == "auto") return MapperKind::kAuto;
+  if (name == "incremental") return MapperKind::kIncremental;
+  if (name == "hierarchical") return MapperKind::kHierarchical;
+  throw Error(ErrorKind::kUsage, flag + " must be auto, incremental or hierarchical (got '" + name + "')");
+}
+
+const char* MapperKindName(MapperKind kind) {
+  switch (kind) {
+    case MapperKind::kIncremental: return "incremental";
+    case MapperKind::kHierarchical: return "hierarchical";
+    case MapperKind::kAuto: break;
+  }
+  return "auto";
+}
+
 const char* MatchingBackendName(MatchingBackend backend) { return backend == MatchingBackend::kColmap ? "colmap" : "ours"; }
 
 // What `auto` means for this input: every pair of a small collection, a video's order, and
@@ -123,6 +147,13 @@ MatcherKind ResolveMatcher(const SparseOptions& opt, std::size_t images) {
   if (opt.matcher != MatcherKind::kAuto) return opt.matcher;
   if (!opt.video.empty()) return MatcherKind::kSequential;
   return images <= opt.exhaustive_limit ? MatcherKind::kExhaustive : MatcherKind::kRetrieval;
+}
+
+// What `auto` means: COLMAP's incremental mapper up to the limit; beyond it the hierarchical one,
+// whose clusters map side by side and whose bundle adjustments stay the size of a leaf.
+MapperKind ResolveMapper(const SparseOptions& opt, std::size_t images) {
+  if (opt.mapper != MapperKind::kAuto) return opt.mapper;
+  return images <= opt.hierarchical_limit ? MapperKind::kIncremental : MapperKind::kHierarchical;
 }
 
 std::string RunMatching(SparseRun& run, const IngestResult& in, const std::string& fp_features) {
@@ -179,6 +210,10 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
                           const std::string& fp_matching) {
   OptionList options;
   options.Add("fix_intrinsics", run.opt.fix_intrinsics);
+  const std::size_t n = in.images.size();
+  const MapperKind kind = ResolveMapper(run.opt, n);
+  // Named only when hierarchical, so that an incremental mapping keeps the fingerprint it had.
+  if (kind == MapperKind::kHierarchical) options.Add("mapper", MapperKindName(kind)).Add("leaf_images", run.opt.leaf_images);
   const std::string fp = Fingerprint(fp_matching + "|mapper|" + options.Text());
   if (run.ws.StageDone("mapping", fp) && HasModel(run.ws.sparse_model())) {
     run.summary.stages_skipped.push_back("mapping");
@@ -186,9 +221,8 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
   }
   run.ws.ClearStage("mapping");
   const Stopwatch clock;
-  const std::size_t n = in.images.size();
   TempFiles temp({run.ws.sparse_tmp(), run.ws.sparse_staged()});  // a failed mapping leaves neither
-  RunColmapMapper(run, n, images_dir);
+  RunColmapMapper(run, n, images_dir, kind);
   auto [count, model] = AdoptModels(run.ws);
   const std::string log = (run.ws.log_dir() / "mapping.log").string();
   if (count == 0 || model.images.size() < 3)
@@ -203,6 +237,7 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
     run.summary.warnings.push_back(warnings.back());
   }
   run.ws.RecordStage("mapping", {{"seconds", clock.Seconds()}, {"images", static_cast<double>(n)},
+                                 {"hierarchical", kind == MapperKind::kHierarchical ? 1.0 : 0.0},
                                  {"registered", static_cast<double>(model.images.size())},
                                  {"models", static_cast<double>(count)},
                                  {"points", static_cast<double>(model.points3D.size())},

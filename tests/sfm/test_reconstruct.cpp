@@ -177,6 +177,27 @@ TEST(Reconstruct, SequentialPairsCloseTheWalksLoopByRetrieval) {
   EXPECT_FALSE(nlohmann::json::parse(ReadFileToString(ws.report()))["stages"]["matching"].contains("loop_pairs"));
 }
 
+TEST(Reconstruct, HierarchicalMapperMapsClustersAndMergesThem) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  DemoRoom(dir.path());
+  SparseOptions opt = DemoRoomOptions(dir.path());
+  opt.mapper = MapperKind::kHierarchical;
+  opt.leaf_images = 12;  // 30 photos: clusters of 12 and their overlap, merged into one model
+  Workspace ws(dir / "ws");
+  const SparseSummary s = RunSparse(opt, ws);
+  EXPECT_GE(s.registered, 28u);
+  EXPECT_EQ(s.models, 1u);
+  const auto mapping = [&] { return nlohmann::json::parse(ReadFileToString(ws.report()))["stages"]["mapping"]; };
+  EXPECT_EQ(mapping()["hierarchical"], 1.0);
+  EXPECT_NE(ReadFileToString(ws.log_dir() / "mapping.log").find("hierarchical_mapper"), std::string::npos);
+  EXPECT_NE(ReadFileToString(ws.log_dir() / "mapping.log").find("--leaf_max_num_images 12"), std::string::npos);
+  // Auto maps 30 images incrementally: only the mapping reruns.
+  opt.mapper = MapperKind::kAuto;
+  EXPECT_EQ(RunSparse(opt, ws).stages_run, (std::vector<std::string>{"mapping"}));
+  EXPECT_EQ(mapping()["hierarchical"], 0.0);
+}
+
 TEST(Reconstruct, KnownCalibrationIsUsedAndKeptFixed) {
   METRICSFM_REQUIRE_COLMAP();
   test::TempDir dir;

@@ -18,12 +18,18 @@ namespace metricsfm {
 
 enum class MatcherKind { kAuto, kExhaustive, kSequential, kRetrieval };
 enum class MatchingBackend { kOurs, kColmap };  // OpenCV FLANN + RANSAC, or COLMAP's CPU matchers
+// COLMAP's incremental `mapper`, or its `hierarchical_mapper` (the pair graph cut into overlapping
+// clusters of at most a leaf's images, each mapped on its own, then merged).
+enum class MapperKind { kAuto, kIncremental, kHierarchical };
 
 // "auto", "exhaustive", "sequential", "retrieval" / "ours", "colmap"; kUsage naming `flag` for another word.
 MatcherKind ParseMatcherKind(const std::string& name, const std::string& flag = "--matcher");
 MatchingBackend ParseMatchingBackend(const std::string& name, const std::string& flag = "--matching-backend");
 const char* MatcherKindName(MatcherKind kind);
 const char* MatchingBackendName(MatchingBackend backend);
+// "auto", "incremental", "hierarchical"; kUsage naming `flag` for another word.
+MapperKind ParseMapperKind(const std::string& name, const std::string& flag = "--mapper");
+const char* MapperKindName(MapperKind kind);
 
 struct SparseOptions {
   std::filesystem::path images;     // folder of photos, or
@@ -37,6 +43,9 @@ struct SparseOptions {
   MatchingBackend matching_backend = MatchingBackend::kOurs;
   int sequential_overlap = 10;
   std::size_t exhaustive_limit = 80;  // auto: exhaustive up to this many photos, retrieval beyond
+  MapperKind mapper = MapperKind::kAuto;
+  int leaf_images = 500;               // hierarchical: COLMAP's leaf_max_num_images (--mapper-leaf-images)
+  std::size_t hierarchical_limit = 1000;  // auto: incremental up to this many images, hierarchical beyond
   // A known calibration, as COLMAP's ImageReader.camera_model / camera_params: every camera gets
   // this model (a COLMAP name, e.g. "PINHOLE") and these parameters in COLMAP's order instead of
   // SIMPLE_RADIAL from EXIF. Empty: estimated by the mapper from the EXIF or default prior.
