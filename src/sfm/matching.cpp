@@ -6,7 +6,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <algorithm>
 #include <map>
+#include <numeric>
+#include <set>
 #include <mutex>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -163,68 +166,117 @@ PairResult MatchPair(const ImageFeatures& a, const ImageFeatures& b, const Datab
 
 }  // namespace
 
+namespace {
+
+ImageFeatures ReadFeatures(const Database& db, std::uint32_t id, std::uint32_t camera_id) {
+  ImageFeatures f;
+  const Keypoints k = db.ReadKeypoints(id);
+  const Descriptors d = db.ReadDescriptors(id);
+  if (k.size() != d.size())
+    throw Error(ErrorKind::kBadInput, db.path().string() + ": image " + std::to_string(id) + " has " +
+                                          std::to_string(k.size()) + " keypoints but " + std::to_string(d.size()) + " descriptors");
+  for (std::size_t n = 0; n < k.size(); ++n)
+    f.points.emplace_back(k.data[n * static_cast<std::size_t>(k.cols)], k.data[n * static_cast<std::size_t>(k.cols) + 1]);
+  if (d.cols != 128) throw Error(ErrorKind::kBadInput, db.path().string() + ": descriptors of image " + std::to_string(id) + " are not 128-dimensional");
+  f.descriptors = UnitDescriptors(d);
+  f.camera_id = camera_id;
+  return f;
+}
+
+// The pairs in groups that each touch at most `held` images: ordered by tiles of held / 2 images
+// (the smaller id's tile, then the larger's), so that a group is one tile against another and
+// every image is read about (images / tile) times however many pairs it is in.
+std::vector<std::vector<std::size_t>> PairGroups(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs, std::size_t held) {
+  std::map<std::uint32_t, std::size_t> place;
+  for (const auto& [i, j] : pairs) place.emplace(i, 0), place.emplace(j, 0);
+  std::size_t n = 0;
+  for (auto& [id, at] : place) at = n++;
+  const std::size_t tile = std::max<std::size_t>(1, held / 2);
+  std::vector<std::size_t> order(pairs.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto key = [&](std::size_t k) {
+    const std::size_t a = place[pairs[k].first] / tile, b = place[pairs[k].second] / tile;
+    return std::make_pair(std::min(a, b), std::max(a, b));
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return key(x) < key(y); });
+  std::vector<std::vector<std::size_t>> groups;
+  std::set<std::uint32_t> touched;
+  for (std::size_t k : order) {
+    const std::size_t more = (touched.count(pairs[k].first) ? 0 : 1) + (touched.count(pairs[k].second) ? 0 : 1);
+    if (groups.empty() || touched.size() + more > std::max<std::size_t>(2, held)) {
+      groups.emplace_back();
+      touched.clear();
+    }
+    groups.back().push_back(k);
+    touched.insert(pairs[k].first);
+    touched.insert(pairs[k].second);
+  }
+  return groups;
+}
+
+}  // namespace
+
 MatchStats MatchAndVerify(Database& db, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs,
                           const MatchOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
   MatchStats stats;
-  // Features of every image in a pair, with its KD-tree.
-  std::map<std::uint32_t, ImageFeatures> features;
   std::map<std::uint32_t, DatabaseCamera> cameras;
   for (const auto& c : db.ReadCameras()) cameras[c.camera.camera_id] = c;
   std::map<std::uint32_t, std::uint32_t> camera_of;
   for (const auto& im : db.ReadImages()) camera_of[im.image_id] = im.camera_id;
-  for (const auto& [i, j] : pairs)
-    for (std::uint32_t id : {i, j}) {
-      if (features.count(id)) continue;
-      ImageFeatures f;
-      const Keypoints k = db.ReadKeypoints(id);
-      const Descriptors d = db.ReadDescriptors(id);
-      if (k.size() != d.size())
-        throw Error(ErrorKind::kBadInput, db.path().string() + ": image " + std::to_string(id) + " has " +
-                                              std::to_string(k.size()) + " keypoints but " + std::to_string(d.size()) + " descriptors");
-      for (std::size_t n = 0; n < k.size(); ++n)
-        f.points.emplace_back(k.data[n * static_cast<std::size_t>(k.cols)], k.data[n * static_cast<std::size_t>(k.cols) + 1]);
-      if (d.cols != 128) throw Error(ErrorKind::kBadInput, db.path().string() + ": descriptors of image " + std::to_string(id) + " are not 128-dimensional");
-      f.descriptors = UnitDescriptors(d);
-      f.camera_id = camera_of.count(id) ? camera_of[id] : 0;
-      features.emplace(id, std::move(f));
-    }
 
-  std::vector<PairResult> results(pairs.size());
-  std::atomic<std::size_t> next{0};
   Progress progress("matching", pairs.size());
   const int threads = EffectiveThreads(opt.threads);
   const int saved = cv::getNumThreads();
   cv::setNumThreads(1);
-  auto worker = [&] {
-    for (std::size_t k; (k = next++) < pairs.size();) {
-      const auto& a = features.at(pairs[k].first);
-      const auto& b = features.at(pairs[k].second);
-      const auto ca = cameras.find(a.camera_id), cb = cameras.find(b.camera_id);
-      results[k] = MatchPair(a, b, ca == cameras.end() ? nullptr : &ca->second, cb == cameras.end() ? nullptr : &cb->second, opt);
-      progress.Advance();
+  std::map<std::uint32_t, ImageFeatures> features;  // the current group's images
+  for (const std::vector<std::size_t>& group : PairGroups(pairs, static_cast<std::size_t>(opt.max_images_held))) {
+    std::set<std::uint32_t> needed;
+    for (std::size_t k : group) needed.insert(pairs[k].first), needed.insert(pairs[k].second);
+    for (auto it = features.begin(); it != features.end();) it = needed.count(it->first) ? std::next(it) : features.erase(it);
+    for (std::uint32_t id : needed)
+      if (!features.count(id)) {
+        features.emplace(id, ReadFeatures(db, id, camera_of.count(id) ? camera_of[id] : 0));
+        ++stats.images_read;
+      }
+    stats.most_images_held = std::max(stats.most_images_held, features.size());
+
+    std::vector<PairResult> results(group.size());
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+      for (std::size_t g; (g = next++) < group.size();) {
+        const auto& a = features.at(pairs[group[g]].first);
+        const auto& b = features.at(pairs[group[g]].second);
+        const auto ca = cameras.find(a.camera_id), cb = cameras.find(b.camera_id);
+        // The essential matrix's RANSAC draws from this thread's generator: seeded by the pair, so
+        // that a pair's result does not depend on which thread matched it, or after which pairs.
+        cv::theRNG().state = 0x9e3779b97f4a7c15ull ^ ((std::uint64_t{pairs[group[g]].first} << 32) | pairs[group[g]].second);
+        results[g] = MatchPair(a, b, ca == cameras.end() ? nullptr : &ca->second, cb == cameras.end() ? nullptr : &cb->second, opt);
+        progress.Advance();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+
+    db.BeginTransaction();
+    for (std::size_t g = 0; g < group.size(); ++g) {
+      const auto& [i, j] = pairs[group[g]];
+      const PairResult& r = results[g];
+      db.WriteMatches(i, j, r.raw);
+      stats.raw_matches += r.raw.size();
+      TwoViewGeometry geometry = r.geometry;
+      if (!r.verified) geometry.config = TwoViewConfig::kUndefined;  // COLMAP also records failed pairs
+      db.WriteTwoViewGeometry(i, j, geometry);
+      if (r.verified) {
+        ++stats.verified;
+        stats.inlier_matches += r.geometry.inlier_matches.size();
+      }
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+    db.Commit();
+  }
   cv::setNumThreads(saved);
   progress.Finish();
-
-  db.BeginTransaction();
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const auto& r = results[k];
-    db.WriteMatches(pairs[k].first, pairs[k].second, r.raw);
-    stats.raw_matches += r.raw.size();
-    TwoViewGeometry g = r.geometry;
-    if (!r.verified) g.config = TwoViewConfig::kUndefined;  // COLMAP also records failed pairs
-    db.WriteTwoViewGeometry(pairs[k].first, pairs[k].second, g);
-    if (r.verified) {
-      ++stats.verified;
-      stats.inlier_matches += r.geometry.inlier_matches.size();
-    }
-  }
-  db.Commit();
   stats.pairs = pairs.size();
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;
@@ -240,6 +292,7 @@ void MatchOptions::Check() const {
   CheckRange("MatchOptions.confidence", confidence, 0.0, 1.0);
   CheckRange("MatchOptions.min_inliers", min_inliers, 5, 100000);
   CheckRange("MatchOptions.min_inlier_ratio", min_inlier_ratio, 0.0, 1.0);
+  CheckRange("MatchOptions.max_images_held", max_images_held, 2, 1 << 30);
   CheckThreads("--threads", threads);
 }
 

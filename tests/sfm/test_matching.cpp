@@ -151,3 +151,48 @@ TEST(Matching, ConsecutiveViewsOfARoomVerifyAndUnrelatedViewsDoNot) {
     EXPECT_TRUE(!g || g->inlier_matches.size() < 15u) << "two different rooms must not verify";
   }
 }
+
+TEST(Matching, ATileOfImagesAtATimeGivesTheSameMatches) {
+  test::TempDir dir;
+  SynthConfig cfg = SynthPreset("demo");
+  cfg.seed = 4;
+  cfg.path = CapturePath::kVideo;
+  cfg.video_fps = 4;
+  cfg.num_images = 6;
+  cfg.width = 320;
+  cfg.height = 240;
+  WriteSynthDataset(cfg, dir / "room");
+  std::vector<std::uint32_t> ids;
+  for (const char* name : {"all.db", "tiled.db"}) {
+    Database db(dir / name);
+    db.WriteCamera({GenerateScene(cfg).camera, true});
+    std::vector<FeatureJob> jobs;
+    ids.clear();
+    for (int i = 0; i < cfg.num_images; ++i) {
+      DatabaseImage im;
+      im.name = "frame_000" + std::to_string(i) + ".jpg";
+      im.camera_id = 1;
+      ids.push_back(db.WriteImage(im));
+      jobs.push_back({ids.back(), dir / "room" / "images" / im.name});
+    }
+    ExtractFeatures(jobs, db, {});
+  }
+  Database all(dir / "all.db"), tiled(dir / "tiled.db");
+  const auto pairs = ExhaustivePairs(ids);
+  const MatchStats a = MatchAndVerify(all, pairs, {});
+  MatchOptions small;
+  small.max_images_held = 2;
+  const MatchStats t = MatchAndVerify(tiled, pairs, small);
+  EXPECT_EQ(a.most_images_held, 6u);
+  EXPECT_EQ(a.images_read, 6u);
+  EXPECT_EQ(t.most_images_held, 2u);
+  EXPECT_GT(t.images_read, 6u) << "images read again for each tile";
+  EXPECT_EQ(t.verified, a.verified);
+  EXPECT_GT(a.verified, 5u);
+  for (const auto& [i, j] : pairs) {
+    EXPECT_EQ(tiled.ReadMatches(i, j), all.ReadMatches(i, j)) << i << "-" << j;
+    const auto ga = all.ReadTwoViewGeometry(i, j), gt = tiled.ReadTwoViewGeometry(i, j);
+    ASSERT_EQ(static_cast<bool>(ga), static_cast<bool>(gt));
+    if (ga) EXPECT_EQ(ga->inlier_matches.size(), gt->inlier_matches.size()) << i << "-" << j;
+  }
+}

@@ -20,6 +20,9 @@ struct MatchOptions {
   int min_inliers = 15;
   double min_inlier_ratio = 0.25;
   int threads = 0;                 // 0 = all cores
+  // Features of at most this many images are held at once (8192 RootSIFT features are 4 MB an
+  // image): the pairs are matched in tiles of images, each image read again for each tile it is in.
+  int max_images_held = 256;
 
   void Check() const;
   OptionList ToList() const;  // what changes the output (not threads)
@@ -34,6 +37,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> SequentialPairs(const std::
 struct MatchStats {
   std::size_t pairs = 0, verified = 0;
   std::size_t raw_matches = 0, inlier_matches = 0;
+  std::size_t images_read = 0, most_images_held = 0;  // feature reads from the database, and the most held at once
   double seconds = 0;
 };
 
