@@ -157,8 +157,10 @@ std::vector<PoseMatch> MatchPoses(const std::vector<std::pair<std::string, Eigen
       by_file[FileName(p.name)] = &p;
       by_stem[Stem(p.name)] = &p;
     }
-    if (std::isfinite(p.timestamp) && p.name.empty()) timed.push_back(&p);
+    // Named poses with a time too (a generated video's frames): a video's keyframes are named by time.
+    if (std::isfinite(p.timestamp)) timed.push_back(&p);
   }
+  std::stable_sort(timed.begin(), timed.end(), [](const ReferencePose* a, const ReferencePose* b) { return a->timestamp < b->timestamp; });
   std::vector<PoseMatch> matches;
   for (const auto& [name, centre] : model_centres) {
     const ReferencePose* ref = nullptr;

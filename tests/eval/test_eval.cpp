@@ -230,6 +230,19 @@ TEST_F(EvalPoses, TumTimestampsInterpolateAndStrechaCameras) {
   EXPECT_NEAR((m[1].reference - Eigen::Vector3d(1.8, 2, 1.6)).norm(), 0, 1e-9);
   EXPECT_NEAR(m[2].reference.norm(), 0, 1e-9);
 
+  // Named frames with times (a generated video's truth.json): a keyframe named by its time finds
+  // its frame; a name still wins over a time.
+  std::vector<ReferencePose> frames(3);
+  for (int i = 0; i < 3; ++i) {
+    frames[static_cast<std::size_t>(i)].name = "frame_000" + std::to_string(i) + ".jpg";
+    frames[static_cast<std::size_t>(i)].timestamp = i / 30.0;
+    frames[static_cast<std::size_t>(i)].center = Eigen::Vector3d(i, 0, 0);
+  }
+  const auto k = MatchPoses({{"000000.033.jpg", {0, 0, 0}}, {"frame_0002.jpg", {0, 0, 0}}}, frames, 0.02);
+  ASSERT_EQ(k.size(), 2u);
+  EXPECT_NEAR(k[0].reference.x(), 0.99, 1e-9) << "33 ms: interpolated just before frame 1";
+  EXPECT_EQ(k[1].reference.x(), 2.0);
+
   METRICSFM_REQUIRE_SHARED_DATA(strecha, "strecha_fountain_p11");
   const auto cams = ReadReferencePoses(strecha / "gt_dense_cameras");
   ASSERT_EQ(cams.size(), 11u);
