@@ -206,10 +206,7 @@ RetrievalFigures MatchWithRetrieval(SparseRun& run, const IngestResult& in, cons
   MatchOptions mo = run.opt.match;
   mo.threads = run.threads;
   MatchAndVerify(db, tried, mo);
-  if (kind == MatcherKind::kSequential) {
-    fig.loop_pairs = fig.retrieval_pairs;
-    fig.loop_verified_pairs = CountVerified(db, similar);
-  }
+  if (kind == MatcherKind::kSequential) fig.loop_verified_pairs = CountVerified(db, similar);
 
   std::vector<int> piece = ConnectedPieces(ids, VerifiedPairs(db));
   for (int round = 0; round < opt.bridge_rounds; ++round) {

@@ -174,8 +174,9 @@ std::string RunMatching(SparseRun& run, const IngestResult& in, const std::strin
   }
   run.ws.ClearStage("matching");
   const Stopwatch clock;
+  const bool our_vocabulary = (kind == MatcherKind::kRetrieval || loops) && ours;
   RetrievalFigures retrieval;
-  if ((kind == MatcherKind::kRetrieval || loops) && ours) retrieval = MatchWithRetrieval(run, in, fp_features, kind);
+  if (our_vocabulary) retrieval = MatchWithRetrieval(run, in, fp_features, kind);
   else if (kind == MatcherKind::kRetrieval) MatchWithColmapVocabTree(run);
   else if (loops) MatchWithColmapVocabTree(run, opt.retrieval.loop_neighbours);
   else if (ours) MatchWithOurs(run, kind);
@@ -187,9 +188,9 @@ std::string RunMatching(SparseRun& run, const IngestResult& in, const std::strin
       {"seconds", clock.Seconds()}, {"pairs", static_cast<double>(db.NumRows("matches"))},
       {"verified_pairs", static_cast<double>(verified)}, {"colmap_matcher", ours ? 0.0 : 1.0},
       {"sequential", kind == MatcherKind::kSequential ? 1.0 : 0.0}, {"retrieval", kind == MatcherKind::kRetrieval ? 1.0 : 0.0}};
-  if ((kind == MatcherKind::kRetrieval || loops) && ours) {
-    if (loops)
-      figures.insert(figures.end(), {{"loop_pairs", static_cast<double>(retrieval.loop_pairs)},
+  if (our_vocabulary) {
+    if (loops)  // sequential pairs: the retrieval pairs are the loop pairs
+      figures.insert(figures.end(), {{"loop_pairs", static_cast<double>(retrieval.retrieval_pairs)},
                                      {"loop_verified_pairs", static_cast<double>(retrieval.loop_verified_pairs)}});
     figures.insert(figures.end(), {{"vocabulary_words", static_cast<double>(retrieval.words)},
                                    {"vocabulary_cached", retrieval.vocabulary_cached ? 1.0 : 0.0},

@@ -24,7 +24,7 @@ struct SparseRun {
 // What retrieval pairing did, for report.json's matching entry.
 struct RetrievalFigures {
   std::size_t words = 0, capture_pairs = 0, retrieval_pairs = 0, bridge_pairs = 0, pieces = 0;
-  std::size_t loop_pairs = 0, loop_verified_pairs = 0;  // sequential pairing's loop closure
+  std::size_t loop_verified_pairs = 0;  // sequential pairing: how many of its retrieval (loop) pairs verified
   bool vocabulary_cached = false;
   double vocabulary_seconds = 0, retrieval_seconds = 0;
 };

@@ -4,13 +4,13 @@
 // length is known, the essential matrix, as COLMAP's geometric verification does.
 #include "metricsfm/sfm/matching.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <algorithm>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <set>
-#include <mutex>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <Eigen/Core>
@@ -163,10 +163,6 @@ PairResult MatchPair(const ImageFeatures& a, const ImageFeatures& b, const Datab
   r.verified = true;
   return r;
 }
-
-}  // namespace
-
-namespace {
 
 ImageFeatures ReadFeatures(const Database& db, std::uint32_t id, std::uint32_t camera_id) {
   ImageFeatures f;

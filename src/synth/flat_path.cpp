@@ -93,20 +93,24 @@ class FlatWalk {
       Add(p, yaw);
     }
   }
-  // Straight on to q, looking where it goes.
-  void Line(const Vector2d& q) {
-    const Vector2d from = points.back(), d = q - from;
-    const int n = static_cast<int>(std::ceil(d.norm() / kStep));
-    for (int k = 1; k <= n; ++k) Add(from + d * k / n, std::atan2(d.y(), d.x()));
-  }
-  // On to q, looking at `target` (a walker heading for a doorway looks through it, not along the wall).
-  void LineLookingAt(const Vector2d& q, const Vector2d& target) {
+  // Straight on to q, looking the way yaw(point) says.
+  template <typename Yaw>
+  void Straight(const Vector2d& q, Yaw yaw) {
     const Vector2d from = points.back(), d = q - from;
     const int n = static_cast<int>(std::ceil(d.norm() / kStep));
     for (int k = 1; k <= n; ++k) {
-      const Vector2d p = from + d * k / n, to = target - p;
-      Add(p, std::atan2(to.y(), to.x()));
+      const Vector2d p = from + d * k / n;
+      Add(p, yaw(p));
     }
+  }
+  // Straight on to q, looking where it goes.
+  void Line(const Vector2d& q) {
+    const Vector2d d = q - points.back();
+    Straight(q, [&](const Vector2d&) { return std::atan2(d.y(), d.x()); });
+  }
+  // On to q, looking at `target` (a walker heading for a doorway looks through it, not along the wall).
+  void LineLookingAt(const Vector2d& q, const Vector2d& target) {
+    Straight(q, [&](const Vector2d& p) { return std::atan2(target.y() - p.y(), target.x() - p.x()); });
   }
   // The point in front of doorway k on room r's side, square to the opening.
   Vector2d Approach(const SynthDoorway& d, int r, double beyond = kApproach) const {
@@ -211,7 +215,17 @@ void WalkPoses(const SynthConfig& cfg, Rng& rng, SynthScene& s) {
   }
 }
 
-// A photo of room `r` from p, aimed at a point of the room at least the one-room collection's 1.5 m
+// A photo from p (at a drawn height) aimed at `target`, pitched down min_pitch_deg to `max_pitch_deg`.
+SynthCameraPose PhotoAt(const SynthConfig& cfg, Rng& rng, const Vector2d& p, const Vector2d& target, double max_pitch_deg) {
+  SynthCameraPose pose;
+  pose.center = Vector3d(p.x(), p.y(), rng.Uniform(cfg.min_camera_height, cfg.max_camera_height));
+  pose.R_cam_to_world = LookRotation(std::atan2(target.y() - p.y(), target.x() - p.x()),
+                                     rng.Uniform(cfg.min_pitch_deg, max_pitch_deg) * kDeg,
+                                     rng.Uniform(-1, 1) * cfg.roll_jitter_deg * kDeg);
+  return pose;
+}
+
+// A photo of `room` from p, aimed at a point of the room at least the one-room collection's 1.5 m
 // away where the room allows.
 SynthCameraPose PhotoInRoom(const SynthConfig& cfg, Rng& rng, const SynthRoom& room, const Vector2d& p) {
   const double reach = std::min(1.5, 0.5 * std::min(room.x1 - room.x0, room.y1 - room.y0));
@@ -220,29 +234,18 @@ SynthCameraPose PhotoInRoom(const SynthConfig& cfg, Rng& rng, const SynthRoom& r
     const Vector2d q(rng.Uniform(room.x0 + 0.2, room.x1 - 0.2), rng.Uniform(room.y0 + 0.2, room.y1 - 0.2));
     if ((q - p).norm() > (target - p).norm()) target = q;
   }
-  SynthCameraPose pose;
-  pose.center = Vector3d(p.x(), p.y(), rng.Uniform(cfg.min_camera_height, cfg.max_camera_height));
-  pose.R_cam_to_world = LookRotation(std::atan2(target.y() - p.y(), target.x() - p.x()),
-                                     rng.Uniform(cfg.min_pitch_deg, cfg.max_pitch_deg) * kDeg,
-                                     rng.Uniform(-1, 1) * cfg.roll_jitter_deg * kDeg);
-  return pose;
+  return PhotoAt(cfg, rng, p, target, cfg.max_pitch_deg);
 }
 
-// A photo through doorway d from its side `from` (0 or 1): 0.5-1 m in front of the opening (in the
-// floor kept clear there), aimed
-// 1-3 m into the room beyond, as one shows how rooms join. Pitched at most 20 degrees down, so
-// that the room beyond fills the opening rather than the floor at one's feet.
+// A photo through doorway d from its side `from` (0 or 1), as one shows how rooms join: 0.5-1 m in
+// front of the opening (in the floor kept clear there), aimed 1-3 m into the room beyond, pitched at
+// most 20 degrees down so that the room beyond fills the opening rather than the floor at one's feet.
 SynthCameraPose PhotoThroughDoorway(const SynthConfig& cfg, Rng& rng, const SynthDoorway& d, int from) {
   const Vector2d n = (d.axis == 0 ? Vector2d(1, 0) : Vector2d(0, 1)) * (from == 0 ? 1.0 : -1.0);
   const Vector2d t(-n.y(), n.x());
   const Vector2d p = d.center - n * (d.thickness / 2 + rng.Uniform(0.5, 1.0)) + t * rng.Uniform(-0.3, 0.3);
   const Vector2d target = d.center + n * (d.thickness / 2 + rng.Uniform(1.0, 3.0)) + t * rng.Uniform(-0.4, 0.4);
-  SynthCameraPose pose;
-  pose.center = Vector3d(p.x(), p.y(), rng.Uniform(cfg.min_camera_height, cfg.max_camera_height));
-  pose.R_cam_to_world = LookRotation(std::atan2(target.y() - p.y(), target.x() - p.x()),
-                                     rng.Uniform(cfg.min_pitch_deg, std::min(cfg.max_pitch_deg, 20.0)) * kDeg,
-                                     rng.Uniform(-1, 1) * cfg.roll_jitter_deg * kDeg);
-  return pose;
+  return PhotoAt(cfg, rng, p, target, std::min(cfg.max_pitch_deg, 20.0));
 }
 
 // Collection: a tenth of the photos (at least two from each side of each doorway) through the

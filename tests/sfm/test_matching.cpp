@@ -15,6 +15,27 @@
 using namespace metricsfm;
 namespace fs = std::filesystem;
 
+namespace {
+
+// Images of one camera (its focal length as a prior) with their features, named "folder/file"
+// after the folder above each image's; their ids in order.
+std::vector<std::uint32_t> WriteImagesWithFeatures(Database& db, const Camera& camera, const std::vector<fs::path>& images) {
+  db.WriteCamera({camera, true});
+  std::vector<std::uint32_t> ids;
+  std::vector<FeatureJob> jobs;
+  for (const fs::path& p : images) {
+    DatabaseImage im;
+    im.name = p.parent_path().parent_path().filename().string() + "/" + p.filename().string();
+    im.camera_id = 1;
+    ids.push_back(db.WriteImage(im));
+    jobs.push_back({ids.back(), p});
+  }
+  ExtractFeatures(jobs, db, {});
+  return ids;
+}
+
+}  // namespace
+
 TEST(Matching, PairLists) {
   const std::vector<std::uint32_t> ids = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   EXPECT_EQ(ExhaustivePairs(ids).size(), 45u);
@@ -131,15 +152,8 @@ TEST(Matching, ConsecutiveViewsOfARoomVerifyAndUnrelatedViewsDoNot) {
 
   Database db(dir / "db.db");
   // The true focal length as a prior: pairs can be verified as calibrated.
-  db.WriteCamera({scene.camera, true});
-  std::vector<FeatureJob> jobs;
-  for (const fs::path& p : {dir / "room/images/frame_0000.jpg", dir / "room/images/frame_0001.jpg", dir / "other/images/img_0000.jpg"}) {
-    DatabaseImage im;
-    im.name = p.parent_path().parent_path().filename().string() + "/" + p.filename().string();
-    im.camera_id = 1;
-    jobs.push_back({db.WriteImage(im), p});
-  }
-  ExtractFeatures(jobs, db, {});
+  WriteImagesWithFeatures(db, scene.camera,
+                          {dir / "room/images/frame_0000.jpg", dir / "room/images/frame_0001.jpg", dir / "other/images/img_0000.jpg"});
   const MatchStats s = MatchAndVerify(db, ExhaustivePairs({1, 2, 3}), {});
   EXPECT_EQ(s.pairs, 3u);
   const auto near = db.ReadTwoViewGeometry(1, 2);
@@ -162,22 +176,11 @@ TEST(Matching, ATileOfImagesAtATimeGivesTheSameMatches) {
   cfg.width = 320;
   cfg.height = 240;
   WriteSynthDataset(cfg, dir / "room");
-  std::vector<std::uint32_t> ids;
-  for (const char* name : {"all.db", "tiled.db"}) {
-    Database db(dir / name);
-    db.WriteCamera({GenerateScene(cfg).camera, true});
-    std::vector<FeatureJob> jobs;
-    ids.clear();
-    for (int i = 0; i < cfg.num_images; ++i) {
-      DatabaseImage im;
-      im.name = "frame_000" + std::to_string(i) + ".jpg";
-      im.camera_id = 1;
-      ids.push_back(db.WriteImage(im));
-      jobs.push_back({ids.back(), dir / "room" / "images" / im.name});
-    }
-    ExtractFeatures(jobs, db, {});
-  }
+  std::vector<fs::path> frames;
+  for (int i = 0; i < cfg.num_images; ++i) frames.push_back(dir / "room" / "images" / ("frame_000" + std::to_string(i) + ".jpg"));
   Database all(dir / "all.db"), tiled(dir / "tiled.db");
+  const std::vector<std::uint32_t> ids = WriteImagesWithFeatures(all, GenerateScene(cfg).camera, frames);
+  EXPECT_EQ(WriteImagesWithFeatures(tiled, GenerateScene(cfg).camera, frames), ids);
   const auto pairs = ExhaustivePairs(ids);
   const MatchStats a = MatchAndVerify(all, pairs, {});
   MatchOptions small;
@@ -193,6 +196,8 @@ TEST(Matching, ATileOfImagesAtATimeGivesTheSameMatches) {
     EXPECT_EQ(tiled.ReadMatches(i, j), all.ReadMatches(i, j)) << i << "-" << j;
     const auto ga = all.ReadTwoViewGeometry(i, j), gt = tiled.ReadTwoViewGeometry(i, j);
     ASSERT_EQ(static_cast<bool>(ga), static_cast<bool>(gt));
-    if (ga) EXPECT_EQ(ga->inlier_matches.size(), gt->inlier_matches.size()) << i << "-" << j;
+    if (ga) {
+      EXPECT_EQ(ga->inlier_matches.size(), gt->inlier_matches.size()) << i << "-" << j;
+    }
   }
 }
