@@ -74,6 +74,10 @@ void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
       ->capture_default_str();
   cmd->add_option("--mapper-leaf-images", o.leaf_images, "Hierarchical mapper: images in a cluster at most (10 or more)")
       ->capture_default_str();
+  cmd->add_option("--mapper-global-ba-ratio", o.global_ba_ratio,
+                  "Mapper: a global bundle adjustment each time the model grows by this factor (1 to 100; COLMAP's "
+                  "default 1.1)")
+      ->capture_default_str();
   cmd->add_option("--max-features", o.features.max_features, "SIFT features per image (100 to 100000)")
       ->capture_default_str();
   cmd->add_flag("!--plain-sift", o.features.root_sift, "L2-normalised SIFT instead of RootSIFT");

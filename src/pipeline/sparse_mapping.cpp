@@ -1,5 +1,6 @@
 // The sparse stage's matching and mapping steps, and the names of their options.
 #include <algorithm>
+#include <sstream>
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/database.hpp"
@@ -80,6 +81,11 @@ void RunColmapMapper(SparseRun& run, std::size_t images, const fs::path& images_
                                    "--Mapper.ba_refine_focal_length", fixed ? "0" : "1",
                                    "--Mapper.ba_refine_principal_point", "0",
                                    "--Mapper.ba_refine_extra_params", fixed ? "0" : "1"};
+  std::ostringstream ratio_text;
+  ratio_text.imbue(std::locale::classic());
+  ratio_text << run.opt.global_ba_ratio;
+  const std::string ratio = ratio_text.str();
+  args.insert(args.end(), {"--Mapper.ba_global_images_ratio", ratio, "--Mapper.ba_global_points_ratio", ratio});
   if (kind == MapperKind::kHierarchical)
     // One thread a cluster: the clusters run side by side, as many as there are threads.
     args.insert(args.end(), {"--num_workers", threads, "--leaf_max_num_images", std::to_string(run.opt.leaf_images),
@@ -210,7 +216,7 @@ std::string RunMatching(SparseRun& run, const IngestResult& in, const std::strin
 Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path& images_dir,
                           const std::string& fp_matching) {
   OptionList options;
-  options.Add("fix_intrinsics", run.opt.fix_intrinsics);
+  options.Add("fix_intrinsics", run.opt.fix_intrinsics).Add("global_ba_ratio", run.opt.global_ba_ratio);
   const std::size_t n = in.images.size();
   const MapperKind kind = ResolveMapper(run.opt, n);
   // Named only when hierarchical, so that an incremental mapping keeps the fingerprint it had.

@@ -46,6 +46,11 @@ struct SparseOptions {
   MapperKind mapper = MapperKind::kAuto;
   int leaf_images = 500;               // hierarchical: COLMAP's leaf_max_num_images (--mapper-leaf-images)
   std::size_t hierarchical_limit = 1000;  // auto: incremental up to this many images, hierarchical beyond
+  // COLMAP's Mapper.ba_global_images_ratio and ba_global_points_ratio (--mapper-global-ba-ratio): a
+  // global bundle adjustment once the model has grown by this factor since the last. COLMAP's own
+  // default is 1.1, its video preset 1.4; the final global adjustment runs either way, so the
+  // wider step costs no accuracy and about halves the mapping (docs/benchmarks.md).
+  double global_ba_ratio = 1.4;
   // A known calibration, as COLMAP's ImageReader.camera_model / camera_params: every camera gets
   // this model (a COLMAP name, e.g. "PINHOLE") and these parameters in COLMAP's order instead of
   // SIMPLE_RADIAL from EXIF. Empty: estimated by the mapper from the EXIF or default prior.
