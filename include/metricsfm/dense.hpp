@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,6 +18,8 @@
 #include "metricsfm/options.hpp"
 
 namespace metricsfm {
+
+struct Reconstruction;
 
 // ---------------------------------------------------------------------------------------------
 // COLMAP's Mat<float> file (stereo/depth_maps/*.bin, stereo/normal_maps/*.bin): a text header
@@ -128,6 +131,15 @@ struct MvsSummary {
 // <image>.photometric.bin and <image>.geometric.bin (filtered) under <dense>/stereo, with
 // fusion.cfg listing every image. Throws kBadInput for a missing or unreadable workspace.
 MvsSummary ComputeDepthMaps(const std::filesystem::path& dense_dir, const MvsOptions& options);
+
+// At most `max_images` of the model's registered images for the dense stage (all when it has no
+// more, or max_images is 0), by farthest-point sampling over their poses: a pose's distance to
+// another is that between their centres plus the arc their optical axes sweep at the median
+// viewing distance. Ids in ascending order; the lowest id is always kept.
+std::vector<std::uint32_t> SelectDenseViews(const Reconstruction& model, std::size_t max_images);
+// The model restricted to `image_ids`: their cameras, and the points two or more of them see
+// with those observations only.
+Reconstruction SubsetModel(const Reconstruction& model, const std::vector<std::uint32_t>& image_ids);
 
 struct FusionOptions {          // passed to `colmap stereo_fusion` as --StereoFusion.*
   int min_num_pixels = 3;

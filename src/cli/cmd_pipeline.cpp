@@ -92,6 +92,9 @@ void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
   cmd->add_option("--dense-backend", c.dense_backend, "Dense stereo: auto (COLMAP's on CUDA builds, else ours), cpu or colmap")
       ->check(CLI::IsMember({"auto", "cpu", "colmap"}))
       ->capture_default_str();
+  cmd->add_option("--dense-max-images", c.dense.max_images,
+                  "Dense: depth maps of at most this many registered images, spread over the cameras' poses (0: all)")
+      ->capture_default_str();
 }
 
 void RunSparseAndDense(const ReconstructCommand& c, const GlobalOptions& g) {

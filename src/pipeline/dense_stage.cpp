@@ -9,6 +9,7 @@
 #include "metricsfm/io/reconstruction.hpp"
 #include "metricsfm/pipeline/colmap_runner.hpp"
 #include "metricsfm/stopwatch.hpp"
+#include "metricsfm/temp_files.hpp"
 #include "metricsfm/threads.hpp"
 
 namespace fs = std::filesystem;
@@ -29,6 +30,7 @@ OptionList StageOptions(const DenseOptions& o, const fs::path& images, const std
   OptionList l;
   l.Add("images", images).Add("backend", backend).Add("undistort_max_image_size", o.undistort_max_image_size);
   l.Add("colmap_max_image_size", o.colmap_max_image_size);
+  if (o.max_images != 400) l.Add("max_images", o.max_images);  // unnamed at the default: earlier results stand
   l.Append("mvs", o.mvs.ToList()).Append("fusion", o.fusion.ToList());
   return l;
 }
@@ -69,13 +71,25 @@ void BuildDense(const DenseOptions& opt, const Workspace& ws, const fs::path& im
   ColmapRunOptions run_opts;
   run_opts.echo = opt.verbose;
   Stopwatch clock;
-  std::vector<std::string> und = {"--image_path", images.string(), "--input_path", ws.sparse_model().string(),
+  // More images than the stage takes: undistort a model cut to the chosen ones.
+  const Reconstruction model = ReadModel(ws.sparse_model());
+  summary.model_images = model.images.size();
+  const std::vector<std::uint32_t> views = SelectDenseViews(model, static_cast<std::size_t>(opt.max_images));
+  fs::path input = ws.sparse_model();
+  if (views.size() < model.images.size()) {
+    input = ws.dense_views_tmp();
+    fs::remove_all(input);
+    fs::create_directories(input);
+    WriteModel(SubsetModel(model, views), input, ModelFormat::kBinary);
+  }
+  std::vector<std::string> und = {"--image_path", images.string(), "--input_path", input.string(),
                                   "--output_path", layout.root.string(), "--output_type", "COLMAP"};
   if (opt.undistort_max_image_size > 0) {
     und.push_back("--max_image_size");
     und.push_back(std::to_string(opt.undistort_max_image_size));
   }
   colmap.Run("image_undistorter", "image_undistorter", und, run_opts);
+  if (input != ws.sparse_model()) fs::remove_all(input);
   summary.undistort_seconds = clock.Seconds();
   summary.images = ReadModel(layout.sparse()).images.size();
 
@@ -127,6 +141,10 @@ DenseBackend ParseDenseBackend(const std::string& name, const std::string& flag)
 void DenseOptions::Check() const {
   CheckRange("DenseOptions.undistort_max_image_size", undistort_max_image_size, 0, 100000);
   CheckRange("DenseOptions.colmap_max_image_size", colmap_max_image_size, 16, 100000);
+  CheckRange("--dense-max-images", max_images, 0, 1000000);
+  if (max_images > 0 && max_images < 3)
+    throw Error(ErrorKind::kUsage, "--dense-max-images must be 0 (all images) or at least 3 (got " +
+                                       std::to_string(max_images) + ")");
   mvs.Check();
   fusion.Check();
   CheckThreads("--threads", threads);
@@ -150,6 +168,7 @@ DenseSummary RunDense(const DenseOptions& opt, Workspace& ws) {
     summary.skipped = true;
     summary.fused_points = ReadPly(final_layout.fused()).size();
     summary.images = ReadModel(final_layout.sparse()).images.size();
+    summary.model_images = ReadModel(ws.sparse_model()).images.size();
     summary.seconds = clock.Seconds();
     return summary;
   }
@@ -157,6 +176,7 @@ DenseSummary RunDense(const DenseOptions& opt, Workspace& ws) {
 
   const DenseLayout layout{ws.dense_tmp()};
   fs::remove_all(layout.root);
+  TempFiles views_model({ws.dense_views_tmp()});  // gone on every way out
   try {
     BuildDense(opt, ws, images, use_colmap, colmap, layout, summary);
   } catch (...) {
@@ -170,6 +190,7 @@ DenseSummary RunDense(const DenseOptions& opt, Workspace& ws) {
   summary.seconds = clock.Seconds();
   ws.RecordStage("dense", {{"seconds", summary.seconds},
                            {"images", double(summary.images)},
+                           {"model_images", double(summary.model_images)},
                            {"fused_points", double(summary.fused_points)},
                            {"undistort_seconds", summary.undistort_seconds},
                            {"stereo_seconds", summary.stereo_seconds},

@@ -229,10 +229,28 @@ TEST(Dense, CpuStereoOnAReconstructedRoomMeetsTheAccuracyTargets) {
   // result stays.
   DenseOptions none = opt;
   none.mvs.min_texture = 1.0;  // no window of grey levels in 0..1 varies that much
+  none.max_images = 10;        // and the model cut to 10 images on the way
   const std::string msg = test::ErrorMessage([&] { RunDense(none, ws); }, ErrorKind::kReconstructionFailed);
   EXPECT_NE(msg.find("no points"), std::string::npos) << msg;
   EXPECT_EQ(ReadPly(layout.fused()).size(), s.fused_points);
   EXPECT_FALSE(fs::exists(ws.root() / "dense.tmp"));
+  EXPECT_FALSE(fs::exists(ws.dense_views_tmp()));
+
+  // At most 10 of the images: depth maps of those only, the sparse model untouched.
+  DenseOptions few = opt;
+  few.max_images = 10;
+  const DenseSummary f = RunDense(few, ws);
+  EXPECT_FALSE(f.skipped);
+  EXPECT_EQ(f.images, 10u);
+  EXPECT_EQ(f.model_images, s.images);
+  EXPECT_EQ(ReadModel(layout.sparse()).images.size(), 10u);
+  EXPECT_EQ(ReadModel(ws.sparse_model()).images.size(), s.images);
+  EXPECT_GT(f.fused_points, 0u);
+  EXPECT_LT(f.fused_points, s.fused_points);
+  EXPECT_FALSE(fs::exists(ws.dense_views_tmp()));
+  const auto dense = nlohmann::json::parse(ReadFileToString(ws.report()))["stages"]["dense"];
+  EXPECT_EQ(dense["images"].get<double>(), 10.0);
+  EXPECT_EQ(dense["model_images"].get<double>(), double(s.images));
 }
 
 TEST(Dense, ErrorsWithoutASparseModelOrCuda) {

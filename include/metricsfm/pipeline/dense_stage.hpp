@@ -21,6 +21,9 @@ struct DenseOptions {
   std::filesystem::path images;   // the sparse stage's image folder; empty = read WS/ingest.json
   int undistort_max_image_size = 0;  // image_undistorter --max_image_size (0 = full size)
   int colmap_max_image_size = 800;   // patch_match_stereo --PatchMatchStereo.max_image_size
+  // Depth maps of at most this many registered images (SelectDenseViews; 0 = all): a long video's
+  // keyframes repeat the same surface, and the stereo's time grows with each image.
+  int max_images = 400;
   MvsOptions mvs;
   FusionOptions fusion;
   bool force = false;             // redo even when the outputs exist for the same inputs
@@ -34,6 +37,7 @@ struct DenseOptions {
 struct DenseSummary {
   std::string backend;            // "cpu" or "colmap"
   std::size_t images = 0, fused_points = 0;
+  std::size_t model_images = 0;   // registered in the sparse model (images: those given depth maps)
   double seconds = 0, undistort_seconds = 0, stereo_seconds = 0, fusion_seconds = 0;
   MvsSummary mvs;                 // cpu backend: pixels with a depth before and after filtering
   bool skipped = false;           // resumed: outputs existed for the same inputs and options

@@ -43,6 +43,8 @@ class Workspace {
   // dense
   std::filesystem::path dense() const { return root_ / "dense"; }
   std::filesystem::path dense_tmp() const { return root_ / "dense.tmp"; }
+  // The sparse model cut to the images the dense stage uses (DenseOptions::max_images), while it runs.
+  std::filesystem::path dense_views_tmp() const { return root_ / "dense_views.tmp"; }
   std::filesystem::path fused_cloud() const { return root_ / "dense" / "fused.ply"; }
   // align + segment
   std::filesystem::path aligned() const { return root_ / "aligned"; }  // the file names: artifacts.hpp
