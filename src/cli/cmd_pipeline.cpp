@@ -75,8 +75,8 @@ void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
   cmd->add_option("--mapper-leaf-images", o.leaf_images, "Hierarchical mapper: images in a cluster at most (10 or more)")
       ->capture_default_str();
   cmd->add_option("--mapper-global-ba-ratio", o.global_ba_ratio,
-                  "Mapper: a global bundle adjustment each time the model grows by this factor (1 to 100; COLMAP's "
-                  "default 1.1)")
+                  "Mapper: a global bundle adjustment each time the model grows by this factor (1 to 100; 0: "
+                  "auto, COLMAP's 1.1 up to 100 images, 1.4 beyond)")
       ->capture_default_str();
   cmd->add_option("--max-features", o.features.max_features, "SIFT features per image (100 to 100000)")
       ->capture_default_str();

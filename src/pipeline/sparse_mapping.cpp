@@ -1,5 +1,6 @@
 // The sparse stage's matching and mapping steps, and the names of their options.
 #include <algorithm>
+#include <set>
 #include <sstream>
 
 #include "metricsfm/error.hpp"
@@ -12,6 +13,9 @@ namespace fs = std::filesystem;
 
 namespace metricsfm {
 namespace {
+
+constexpr double kColmapGlobalBaRatio = 1.1;  // COLMAP's default step between global adjustments
+constexpr double kWideGlobalBaRatio = 1.4;    // its video preset's
 
 void MatchWithColmap(SparseRun& run, MatcherKind kind) {
   {
@@ -44,14 +48,34 @@ void MatchWithOurs(SparseRun& run, MatcherKind kind) {
   MatchAndVerify(db, pairs, mo);
 }
 
-// Moves COLMAP's models from WS/sparse.tmp into WS/sparse/0, 1, ... largest first.
+}  // namespace
+
+std::size_t DistinctModels(const std::vector<std::set<std::uint32_t>>& image_ids) {
+  if (image_ids.empty()) return 0;
+  const std::set<std::uint32_t>& largest = image_ids.front();
+  return 1 + std::count_if(image_ids.begin() + 1, image_ids.end(), [&](const std::set<std::uint32_t>& m) {
+           return !std::includes(largest.begin(), largest.end(), m.begin(), m.end());
+         });
+}
+
+namespace {
+
+// Moves COLMAP's models from WS/sparse.tmp into WS/sparse/0, 1, ... largest first; the count is
+// DistinctModels'.
 std::pair<std::size_t, Reconstruction> AdoptModels(const Workspace& ws) {
   const fs::path tmp = ws.sparse_tmp();
-  std::vector<std::pair<std::size_t, fs::path>> models;
+  std::vector<std::pair<std::set<std::uint32_t>, fs::path>> models;
   for (const auto& e : fs::directory_iterator(tmp))
-    if (e.is_directory() && HasModel(e.path())) models.emplace_back(ReadModel(e.path()).images.size(), e.path());
-  std::sort(models.begin(), models.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    if (e.is_directory() && HasModel(e.path())) {
+      std::set<std::uint32_t> ids;
+      for (const auto& [id, image] : ReadModel(e.path()).images) ids.insert(id);
+      models.emplace_back(std::move(ids), e.path());
+    }
+  std::sort(models.begin(), models.end(), [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
   if (models.empty()) return {0, {}};
+  std::vector<std::set<std::uint32_t>> ids;
+  for (const auto& m : models) ids.push_back(m.first);
+  const std::size_t distinct = DistinctModels(ids);
   const fs::path staged = ws.sparse_staged();
   fs::remove_all(staged);
   fs::create_directories(staged);
@@ -60,7 +84,7 @@ std::pair<std::size_t, Reconstruction> AdoptModels(const Workspace& ws) {
   fs::remove_all(ws.sparse());
   fs::rename(staged, ws.sparse());
   fs::remove_all(tmp);
-  return {models.size(), ReadModel(ws.sparse_model())};
+  return {distinct, ReadModel(ws.sparse_model())};
 }
 
 // `colmap mapper` (or `hierarchical_mapper`) into WS/sparse.tmp; COLMAP's failure to start a
@@ -83,7 +107,7 @@ void RunColmapMapper(SparseRun& run, std::size_t images, const fs::path& images_
                                    "--Mapper.ba_refine_extra_params", fixed ? "0" : "1"};
   std::ostringstream ratio_text;
   ratio_text.imbue(std::locale::classic());
-  ratio_text << run.opt.global_ba_ratio;
+  ratio_text << ResolveGlobalBaRatio(run.opt, images);
   const std::string ratio = ratio_text.str();
   args.insert(args.end(), {"--Mapper.ba_global_images_ratio", ratio, "--Mapper.ba_global_points_ratio", ratio});
   if (kind == MapperKind::kHierarchical)
@@ -157,6 +181,11 @@ MatcherKind ResolveMatcher(const SparseOptions& opt, std::size_t images) {
 
 // What `auto` means: COLMAP's incremental mapper up to the limit; beyond it the hierarchical one,
 // whose clusters map side by side and whose bundle adjustments stay the size of a leaf.
+double ResolveGlobalBaRatio(const SparseOptions& opt, std::size_t images) {
+  if (opt.global_ba_ratio != 0) return opt.global_ba_ratio;
+  return images <= opt.wide_global_ba_above ? kColmapGlobalBaRatio : kWideGlobalBaRatio;
+}
+
 MapperKind ResolveMapper(const SparseOptions& opt, std::size_t images) {
   if (opt.mapper != MapperKind::kAuto) return opt.mapper;
   return images <= opt.hierarchical_limit ? MapperKind::kIncremental : MapperKind::kHierarchical;
@@ -216,8 +245,11 @@ std::string RunMatching(SparseRun& run, const IngestResult& in, const std::strin
 Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path& images_dir,
                           const std::string& fp_matching) {
   OptionList options;
-  options.Add("fix_intrinsics", run.opt.fix_intrinsics).Add("global_ba_ratio", run.opt.global_ba_ratio);
+  options.Add("fix_intrinsics", run.opt.fix_intrinsics);
   const std::size_t n = in.images.size();
+  // Named only when not COLMAP's own, so that such a mapping keeps the fingerprint it had.
+  const double ratio = ResolveGlobalBaRatio(run.opt, n);
+  if (ratio != kColmapGlobalBaRatio) options.Add("global_ba_ratio", ratio);
   const MapperKind kind = ResolveMapper(run.opt, n);
   // Named only when hierarchical, so that an incremental mapping keeps the fingerprint it had.
   if (kind == MapperKind::kHierarchical) options.Add("mapper", MapperKindName(kind)).Add("leaf_images", run.opt.leaf_images);

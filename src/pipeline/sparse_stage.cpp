@@ -249,7 +249,7 @@ void SparseOptions::Check() const {
   retrieval.Check();
   CheckRange("SparseOptions.sequential_overlap", sequential_overlap, 1, 100000);
   CheckRange("--mapper-leaf-images", leaf_images, 10, 1000000);
-  CheckRange("--mapper-global-ba-ratio", global_ba_ratio, 1.0, 100.0);
+  if (global_ba_ratio != 0) CheckRange("--mapper-global-ba-ratio", global_ba_ratio, 1.0, 100.0);
   CheckThreads("--threads", threads);
   for (double p : camera_params)
     if (!std::isfinite(p)) throw Error(ErrorKind::kUsage, "--camera-params must be finite numbers");

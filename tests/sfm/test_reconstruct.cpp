@@ -196,12 +196,12 @@ TEST(Reconstruct, HierarchicalMapperMapsClustersAndMergesThem) {
   opt.mapper = MapperKind::kAuto;
   EXPECT_EQ(RunSparse(opt, ws).stages_run, (std::vector<std::string>{"mapping"}));
   EXPECT_EQ(mapping()["hierarchical"], 0.0);
+  // 30 images: COLMAP's own step between global adjustments; a wider one is another mapping.
   const auto log = [&] { return ReadFileToString(ws.log_dir() / "mapping.log"); };
-  EXPECT_NE(log().find("--Mapper.ba_global_images_ratio 1.4 --Mapper.ba_global_points_ratio 1.4"), std::string::npos);
-  // COLMAP's own step between global adjustments is another mapping.
-  opt.global_ba_ratio = 1.1;
+  EXPECT_NE(log().find("--Mapper.ba_global_images_ratio 1.1 --Mapper.ba_global_points_ratio 1.1"), std::string::npos);
+  opt.global_ba_ratio = 1.4;
   EXPECT_EQ(RunSparse(opt, ws).stages_run, (std::vector<std::string>{"mapping"}));
-  EXPECT_NE(log().find("--Mapper.ba_global_images_ratio 1.1 "), std::string::npos);
+  EXPECT_NE(log().find("--Mapper.ba_global_images_ratio 1.4 --Mapper.ba_global_points_ratio 1.4"), std::string::npos);
 }
 
 TEST(Reconstruct, KnownCalibrationIsUsedAndKeptFixed) {

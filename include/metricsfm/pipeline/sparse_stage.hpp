@@ -47,10 +47,13 @@ struct SparseOptions {
   int leaf_images = 500;               // hierarchical: COLMAP's leaf_max_num_images (--mapper-leaf-images)
   std::size_t hierarchical_limit = 1000;  // auto: incremental up to this many images, hierarchical beyond
   // COLMAP's Mapper.ba_global_images_ratio and ba_global_points_ratio (--mapper-global-ba-ratio): a
-  // global bundle adjustment once the model has grown by this factor since the last. COLMAP's own
-  // default is 1.1, its video preset 1.4; the final global adjustment runs either way, so the
-  // wider step costs no accuracy and about halves the mapping (docs/benchmarks.md).
-  double global_ba_ratio = 1.4;
+  // global bundle adjustment once the model has grown by this factor since the last. 0 = auto:
+  // COLMAP's own 1.1 up to wide_global_ba_above images, its video preset's 1.4 beyond, where the
+  // adjustments are most of the mapping (the final one runs either way; docs/benchmarks.md). Small
+  // models keep COLMAP's step: their cameras are as good either way, but the clouds differ a
+  // little and results downstream with them.
+  double global_ba_ratio = 0;
+  std::size_t wide_global_ba_above = 100;
   // A known calibration, as COLMAP's ImageReader.camera_model / camera_params: every camera gets
   // this model (a COLMAP name, e.g. "PINHOLE") and these parameters in COLMAP's order instead of
   // SIMPLE_RADIAL from EXIF. Empty: estimated by the mapper from the EXIF or default prior.
@@ -64,6 +67,9 @@ struct SparseOptions {
 
   void Check() const;  // kUsage naming the flag
 };
+
+// The global adjustment step the mapper gets for `images` images (SparseOptions::global_ba_ratio).
+double ResolveGlobalBaRatio(const SparseOptions& options, std::size_t images);
 
 struct SparseSummary {
   std::size_t images = 0, registered = 0, points = 0, models = 0;
