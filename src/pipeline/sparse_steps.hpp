@@ -2,11 +2,8 @@
 // drive COLMAP (matching with its CPU matchers or ours, mapping), in sparse_mapping.cpp.
 #pragma once
 
-#include <cstdint>
 #include <filesystem>
-#include <set>
 #include <string>
-#include <vector>
 
 #include "metricsfm/ingest.hpp"
 #include "metricsfm/io/reconstruction.hpp"
@@ -38,11 +35,6 @@ RetrievalFigures MatchWithRetrieval(SparseRun& run, const IngestResult& in, cons
                                     MatcherKind kind);
 // `loop_images` > 0: COLMAP's sequential matcher with its loop detection over the same tree.
 void MatchWithColmapVocabTree(SparseRun& run, int loop_images = 0);
-
-// How many of a mapper's models (their registered image ids, the largest first) are models of their
-// own: the largest, and each holding an image the largest does not. The hierarchical mapper leaves
-// each cluster's model beside the merged one, though all its images are in it.
-std::size_t DistinctModels(const std::vector<std::set<std::uint32_t>>& image_ids);
 
 // Each returns its fingerprint, or the model it adopted into WS/sparse.
 std::string RunMatching(SparseRun& run, const IngestResult& in, const std::string& fp_features);

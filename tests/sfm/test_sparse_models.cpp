@@ -1,9 +1,8 @@
-// Which of a mapper's models count as models of their own (src/pipeline/sparse_steps.hpp), and the
-// step between its global adjustments.
+// Which of a mapper's models count as models of their own, and the step between its global
+// adjustments (include/metricsfm/pipeline/sparse_stage.hpp).
 #include <gtest/gtest.h>
 
 #include "metricsfm/pipeline/sparse_stage.hpp"
-#include "sparse_steps.hpp"
 
 using namespace metricsfm;
 

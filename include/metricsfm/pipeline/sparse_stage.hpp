@@ -3,7 +3,9 @@
 // records itself in WS/report.json; RunSparse runs them in order.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -70,6 +72,10 @@ struct SparseOptions {
 
 // The global adjustment step the mapper gets for `images` images (SparseOptions::global_ba_ratio).
 double ResolveGlobalBaRatio(const SparseOptions& options, std::size_t images);
+// How many of a mapper's models (their registered image ids, the largest first) are models of their
+// own: the largest, and each holding an image the largest does not. The hierarchical mapper leaves
+// each cluster's model beside the merged one, though all its images are in it (report.json models).
+std::size_t DistinctModels(const std::vector<std::set<std::uint32_t>>& image_ids);
 
 struct SparseSummary {
   std::size_t images = 0, registered = 0, points = 0, models = 0;
