@@ -30,7 +30,8 @@ OptionList StageOptions(const DenseOptions& o, const fs::path& images, const std
   OptionList l;
   l.Add("images", images).Add("backend", backend).Add("undistort_max_image_size", o.undistort_max_image_size);
   l.Add("colmap_max_image_size", o.colmap_max_image_size);
-  if (o.max_images != 400) l.Add("max_images", o.max_images);  // unnamed at the default: earlier results stand
+  // Unnamed at the default, so that results from before the option stand.
+  if (o.max_images != DenseOptions{}.max_images) l.Add("max_images", o.max_images);
   l.Append("mvs", o.mvs.ToList()).Append("fusion", o.fusion.ToList());
   return l;
 }

@@ -64,27 +64,33 @@ namespace {
 // DistinctModels'.
 std::pair<std::size_t, Reconstruction> AdoptModels(const Workspace& ws) {
   const fs::path tmp = ws.sparse_tmp();
-  std::vector<std::pair<std::set<std::uint32_t>, fs::path>> models;
+  struct Found {
+    fs::path dir;
+    std::set<std::uint32_t> ids;
+  };
+  std::vector<Found> found;
+  Reconstruction largest;  // each model is read once; the largest is kept for the caller
   for (const auto& e : fs::directory_iterator(tmp))
     if (e.is_directory() && HasModel(e.path())) {
-      std::set<std::uint32_t> ids;
-      for (const auto& [id, image] : ReadModel(e.path()).images) ids.insert(id);
-      models.emplace_back(std::move(ids), e.path());
+      Reconstruction model = ReadModel(e.path());
+      Found f{e.path(), {}};
+      for (const auto& [id, image] : model.images) f.ids.insert(id);
+      if (found.empty() || model.images.size() > largest.images.size()) largest = std::move(model);
+      found.push_back(std::move(f));
     }
-  std::sort(models.begin(), models.end(), [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
-  if (models.empty()) return {0, {}};
+  if (found.empty()) return {0, {}};
+  std::stable_sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.ids.size() > b.ids.size(); });
   std::vector<std::set<std::uint32_t>> ids;
-  for (const auto& m : models) ids.push_back(m.first);
-  const std::size_t distinct = DistinctModels(ids);
+  for (Found& f : found) ids.push_back(std::move(f.ids));
   const fs::path staged = ws.sparse_staged();
   fs::remove_all(staged);
   fs::create_directories(staged);
-  for (std::size_t i = 0; i < models.size(); ++i) fs::rename(models[i].second, staged / std::to_string(i));
+  for (std::size_t i = 0; i < found.size(); ++i) fs::rename(found[i].dir, staged / std::to_string(i));
   // Replace the old sparse/ only now that the new one is complete.
   fs::remove_all(ws.sparse());
   fs::rename(staged, ws.sparse());
   fs::remove_all(tmp);
-  return {distinct, ReadModel(ws.sparse_model())};
+  return {DistinctModels(ids), std::move(largest)};
 }
 
 // `colmap mapper` (or `hierarchical_mapper`) into WS/sparse.tmp; COLMAP's failure to start a
@@ -179,13 +185,15 @@ MatcherKind ResolveMatcher(const SparseOptions& opt, std::size_t images) {
   return images <= opt.exhaustive_limit ? MatcherKind::kExhaustive : MatcherKind::kRetrieval;
 }
 
-// What `auto` means: COLMAP's incremental mapper up to the limit; beyond it the hierarchical one,
-// whose clusters map side by side and whose bundle adjustments stay the size of a leaf.
+// What `auto` means: COLMAP's own step between global adjustments up to the limit, its video
+// preset's beyond, where they are most of the mapping.
 double ResolveGlobalBaRatio(const SparseOptions& opt, std::size_t images) {
   if (opt.global_ba_ratio != 0) return opt.global_ba_ratio;
   return images <= opt.wide_global_ba_above ? kColmapGlobalBaRatio : kWideGlobalBaRatio;
 }
 
+// What `auto` means: COLMAP's incremental mapper up to the limit; beyond it the hierarchical one,
+// whose clusters map side by side and whose bundle adjustments stay the size of a leaf.
 MapperKind ResolveMapper(const SparseOptions& opt, std::size_t images) {
   if (opt.mapper != MapperKind::kAuto) return opt.mapper;
   return images <= opt.hierarchical_limit ? MapperKind::kIncremental : MapperKind::kHierarchical;
