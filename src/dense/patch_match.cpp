@@ -8,13 +8,14 @@
 #include <cstdint>
 
 #include "mvs.hpp"
+#include "window_ncc.hpp"
 
 namespace metricsfm::dense {
 namespace {
 
-constexpr float kMaxCost = 2.0f;
+constexpr float kMaxCost = kMaxWindowCost;
 constexpr int kMaxSources = 16;
-constexpr int kMaxSamples = 128;
+constexpr int kMaxSamples = kMaxWindowSamples;
 
 // Small fast generator (xorshift64*); seeded per image so results do not depend on threads.
 struct Rng {
@@ -31,10 +32,8 @@ struct Rng {
 };
 
 struct Source {
-  float A[9];   // K_s R_rel K_ref^-1, row-major
-  float b[3];   // K_s t_rel
-  const float* img;
-  int stride, w, h;
+  float A[9];  // K_s R_rel K_ref^-1, row-major
+  float b[3];  // K_s t_rel
 };
 
 class PlaneCost {
@@ -52,10 +51,7 @@ class PlaneCost {
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) src.A[i * 3 + j] = A(i, j);
       for (int i = 0; i < 3; ++i) src.b[i] = b(i);
-      src.img = v.gray.ptr<float>(0);
-      src.stride = int(v.gray.step1());
-      src.w = v.width;
-      src.h = v.height;
+      images_[sources_.size()] = {v.gray.ptr<float>(0), int(v.gray.step1()), v.width, v.height};
       sources_.push_back(src);
     }
     best_ = std::clamp(opt.best_sources, 1, std::max(1, int(sources_.size())));
@@ -68,6 +64,7 @@ class PlaneCost {
       n_ = 121;
       step_ = std::max(1, (2 * radius_) / 10);
     }
+    grid_ = SampleGrid(side_, step_);
     fx_inv_ = r.Kinv(0, 0);
     fy_inv_ = r.Kinv(1, 1);
     cx_ = r.K(0, 2);
@@ -113,63 +110,19 @@ class PlaneCost {
     // H = A + b m^T with m = K_ref^-T n / c.
     const float m0 = n.x() * fx_inv_ / c, m1 = n.y() * fy_inv_ / c;
     const float m2 = (n.z() - n.x() * cx_ * fx_inv_ - n.y() * cy_ * fy_inv_) / c;
-    float costs[kMaxSources];
     const int ns = int(sources_.size());
-    const int half = side_ / 2;
-    const float u0 = float(u - half * step_), v0 = float(v - half * step_);
+    float H[kMaxSources][9];
     for (int s = 0; s < ns; ++s) {
       const Source& src = sources_[std::size_t(s)];
-      float H[9];
       for (int i = 0; i < 3; ++i) {
-        H[i * 3 + 0] = src.A[i * 3 + 0] + src.b[i] * m0;
-        H[i * 3 + 1] = src.A[i * 3 + 1] + src.b[i] * m1;
-        H[i * 3 + 2] = src.A[i * 3 + 2] + src.b[i] * m2;
+        H[s][i * 3 + 0] = src.A[i * 3 + 0] + src.b[i] * m0;
+        H[s][i * 3 + 1] = src.A[i * 3 + 1] + src.b[i] * m1;
+        H[s][i * 3 + 2] = src.A[i * 3 + 2] + src.b[i] * m2;
       }
-      // Homogeneous position of the window's first sample and the steps along x and y.
-      float px = H[0] * u0 + H[1] * v0 + H[2], py = H[3] * u0 + H[4] * v0 + H[5], pz = H[6] * u0 + H[7] * v0 + H[8];
-      const float sx_x = H[0] * step_, sx_y = H[3] * step_, sx_z = H[6] * step_;
-      const float sy_x = H[1] * step_, sy_y = H[4] * step_, sy_z = H[7] * step_;
-      float sum = 0, sum2 = 0, cross = 0;
-      bool ok = true;
-      const float xmax = float(src.w - 1) - 1e-3f, ymax = float(src.h - 1) - 1e-3f;
-      int k = 0;
-      for (int row = 0; row < side_ && ok; ++row) {
-        float qx = px, qy = py, qz = pz;
-        for (int col = 0; col < side_; ++col, ++k) {
-          if (qz <= 1e-6f) {
-            ok = false;
-            break;
-          }
-          const float iz = 1.0f / qz;
-          const float x = qx * iz, y = qy * iz;
-          if (!(x >= 0 && y >= 0 && x < xmax && y < ymax)) {
-            ok = false;
-            break;
-          }
-          const int x0 = int(x), y0 = int(y);
-          const float ax = x - float(x0), ay = y - float(y0);
-          const float* p = src.img + y0 * src.stride + x0;
-          const float top = p[0] + ax * (p[1] - p[0]);
-          const float bottom = p[src.stride] + ax * (p[src.stride + 1] - p[src.stride]);
-          const float val = top + ay * (bottom - top);
-          sum += val;
-          sum2 += val * val;
-          cross += rhat[k] * val;
-          qx += sx_x;
-          qy += sx_y;
-          qz += sx_z;
-        }
-        px += sy_x;
-        py += sy_y;
-        pz += sy_z;
-      }
-      float cost = kMaxCost;
-      if (ok) {
-        const float var = sum2 - sum * sum / float(n_);
-        if (var > 1e-10f) cost = 1.0f - std::clamp(cross / std::sqrt(var), -1.0f, 1.0f);
-      }
-      costs[s] = cost;
     }
+    const int half = side_ / 2;
+    float costs[kMaxSources];
+    WarpedWindowCosts(H, ns, float(u - half * step_), float(v - half * step_), grid_, rhat, images_, costs);
     // Mean of the best_ costs (partial selection sort: ns is small).
     float total = 0;
     for (int i = 0; i < best_; ++i) {
@@ -185,7 +138,9 @@ class PlaneCost {
  private:
   const View& ref_;
   std::vector<Source> sources_;
+  SourceImage images_[kMaxSources];
   int best_ = 1, radius_ = 3, step_ = 1, side_ = 7, n_ = 49;
+  SampleGrid grid_{7, 1};
   float fx_inv_ = 1, fy_inv_ = 1, cx_ = 0, cy_ = 0;
 };
 
