@@ -17,6 +17,7 @@ PACKAGES=(
   chromium libjs-three
   slurm-wlm munge
   python3
+  povray
 )
 
 missing=()

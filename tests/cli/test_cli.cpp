@@ -181,7 +181,10 @@ TEST(Cli, AcceptBestWritesAnAmbiguousScale) {
 // Issue #15's confident wrong answer: the same frames with their factory calibration fixed read a
 // 0.70 m desk as a bed top and gave -9.1 % with an interval excluding the truth, while the priors
 // held the standards' tolerances. With the spreads of real pieces and heavy tails: +2.75 %, sigma
-// 4.3 %, the interval holding the motion capture's scale.
+// 4.3 %, the interval holding the motion capture's scale. The estimator reads about +3 % here (these
+// desks are 0.72 m, the prior's mean 0.74 m); the refinement's floor fit on this sparse floor (about
+// 1 % of the cloud) moves that by about 0.5 % either way with details of the dense cloud (+2.51 and
+// +3.49 % from clouds that differ only in the stereo's float rounding), hence 4 % and not 3.
 TEST(Cli, TumFramesWithTheirFactoryCalibrationAreNotConfidentlyWrong) {
   METRICSFM_REQUIRE_COLMAP();
   METRICSFM_REQUIRE_SHARED_DATA(tum, "tum_fr3_long_office");
@@ -199,7 +202,7 @@ TEST(Cli, TumFramesWithTheirFactoryCalibrationAreNotConfidentlyWrong) {
   const double err = e["scale_error_pct"].get<double>();
   std::printf("TUM fr3 with the factory calibration: scale error %+.2f %%, %s\n", err,
               transform["explanation"].get<std::string>().c_str());
-  EXPECT_LT(std::abs(err), 3.0);
+  EXPECT_LT(std::abs(err), 4.0);
   const double s = transform["scale"].get<double>(), truth = s / (1 + err / 100);
   EXPECT_LE(transform["scale_interval95"][0].get<double>(), truth);
   EXPECT_GE(transform["scale_interval95"][1].get<double>(), truth);
