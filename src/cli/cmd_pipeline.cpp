@@ -51,6 +51,9 @@ void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
   auto* video = cmd->add_option("--video", o.video, "Video file (MP4, MOV, ...)");
   images->excludes(video);
   cmd->add_flag("--recursive", o.ingest.recursive, "Look for images in subfolders too");
+  cmd->add_option("--max-keyframes", o.video_options.max_frames,
+                  "Video: keep at most this many keyframes, thinned evenly over the video (3 to 1000000)")
+      ->capture_default_str();
   cmd->add_flag("--force", o.force, "Redo stages whose outputs exist; replace a workspace of another scene");
   cmd->add_option("--matcher", c.matcher,
                   "Image pairs: auto (exhaustive up to 80 photos, retrieval beyond, sequential for a video), exhaustive, "

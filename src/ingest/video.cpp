@@ -148,7 +148,7 @@ void VideoOptions::Check() const {
   CheckRange("VideoOptions.min_motion", min_motion, 0.0, 1.0);
   CheckRange("VideoOptions.min_tracked", min_tracked, 0.0, 1.0);
   CheckRange("VideoOptions.sharpness_window", sharpness_window, 1, 1000);
-  CheckRange("VideoOptions.max_frames", max_frames, 3, 1000000);
+  CheckRange("--max-keyframes", max_frames, 3, 1000000);  // the only video option with a flag
   CheckRange("VideoOptions.jpeg_quality", jpeg_quality, 1, 100);
 }
 

@@ -64,7 +64,8 @@ TEST(Cli, UsageErrorsExitWith2) {
   EXPECT_EQ(k.rc, ExitCode(ErrorKind::kUsage));
   EXPECT_NE(k.out.find("--retrieval-neighbours must be"), std::string::npos) << k.out;
   for (const auto& [flag, value] : {std::pair{"--loop-neighbours", "-1"}, {"--mapper-leaf-images", "5"},
-                                     {"--mapper-global-ba-ratio", "0.9"}, {"--dense-max-images", "2"}}) {
+                                     {"--mapper-global-ba-ratio", "0.9"}, {"--dense-max-images", "2"},
+                                     {"--max-keyframes", "2"}}) {
     const auto e = RunCli({"reconstruct", "--images", "/tmp", "--workspace", "/tmp/x", flag, value});
     EXPECT_EQ(e.rc, ExitCode(ErrorKind::kUsage)) << flag;
     EXPECT_NE(e.out.find(std::string(flag) + " must be"), std::string::npos) << e.out;

@@ -327,4 +327,17 @@ TEST(CliUsage, RunFromAVideo) {
   const Reconstruction m = ReadModel(dir / "ws" / "sparse" / "0");
   EXPECT_GE(double(m.images.size()), 0.8 * double(frames));
   EXPECT_TRUE(fs::is_regular_file(dir / "ws" / "dense" / "fused.ply"));
+
+  // --max-keyframes thins them evenly (6 of the walk's 8 or more), and the model is made of those.
+  const auto capped = RunCli({"reconstruct", "--video", scene + "/video.mp4", "--workspace", (dir / "ws6").string(),
+                              "--sparse-only", "--max-keyframes", "6"});
+  ASSERT_EQ(capped.rc, 0) << capped.out;
+  EXPECT_NE(capped.out.find("video: 6 keyframes of 90 frames"), std::string::npos) << capped.out;
+  std::size_t kept = 0;
+  for (const auto& f : fs::directory_iterator(dir / "ws6" / "frames")) kept += f.is_regular_file();
+  EXPECT_EQ(kept, 6u);
+  const std::size_t registered = ReadModel(dir / "ws6" / "sparse" / "0").images.size();
+  EXPECT_GE(registered, 4u);
+  EXPECT_LE(registered, 6u);
 }
+
