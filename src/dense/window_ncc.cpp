@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "metricsfm/error.hpp"
 
 namespace metricsfm::dense {
 namespace {
@@ -146,6 +149,9 @@ bool UseAvx2() {
 }  // namespace
 
 SampleGrid::SampleGrid(int side_in, int step_in) : side(side_in), step(step_in), n(side_in * side_in) {
+  if (side < 1 || step < 1 || n > kMaxWindowSamples)
+    throw Error(ErrorKind::kInternal, "window of " + std::to_string(side) + " x " + std::to_string(side) +
+                                          " samples: 1 to " + std::to_string(kMaxWindowSamples) + " supported");
   for (int k = 0; k < n; ++k) {
     gx[k] = float((k % side) * step);
     gy[k] = float((k / side) * step);

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "metricsfm/error.hpp"
 #include "window_ncc.hpp"
 
 using namespace metricsfm::dense;
@@ -125,6 +126,12 @@ TEST(WindowCost, KernelsMatchThePerSampleDefinitionForEveryWindowSize) {
   ExpectKernelsMatchTheDefinition(3, 1);   // fewer samples than one group
   ExpectKernelsMatchTheDefinition(4, 3);   // exactly two groups
   ExpectKernelsMatchTheDefinition(11, 1);  // 121 samples, the largest grid PatchMatch builds
+}
+
+TEST(WindowCost, AGridLargerThanTheKernelsHoldIsRefused) {
+  EXPECT_NO_THROW(SampleGrid(11, 1));
+  EXPECT_THROW(SampleGrid(12, 1), metricsfm::Error);  // 144 samples
+  EXPECT_THROW(SampleGrid(0, 1), metricsfm::Error);
 }
 
 TEST(WindowCost, AWindowAgainstItselfCostsNothingAndAShiftedOneWhatItsNccSays) {
