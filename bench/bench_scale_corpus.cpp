@@ -111,9 +111,11 @@ struct Row {
   Oracle oracle;
 };
 
-// METRICSFM_CORPUS_SET="class_correlation=0.5,min_mode_posterior=0.7,background_weight=0.3": one
+// METRICSFM_CORPUS_SET="class_correlation=0.5,min_mode_posterior=0.7,background_weight=0.3,refine=0": one
 // corpus run per setting, to walk a default and see which survive the corpus (docs/benchmarks.md).
-void ApplySettings(const char* spec, ScaleOptions& so, PriorTable& priors) {
+void ApplySettings(const char* spec, MetricOptions& mo) {
+  ScaleOptions& so = mo.scale;
+  PriorTable& priors = mo.priors;
   std::string rest = spec ? spec : "";
   while (!rest.empty()) {
     const std::size_t comma = rest.find(',');
@@ -128,6 +130,7 @@ void ApplySettings(const char* spec, ScaleOptions& so, PriorTable& priors) {
     else if (key == "min_height_ratio") so.min_height_ratio = v;
     else if (key == "use_room_priors") so.use_room_priors = v != 0;
     else if (key == "background_weight") priors.background_weight = v;
+    else if (key == "refine") mo.refine = v != 0;  // 0: the estimator's scale as it is, no Ceres refinement
     else throw Error(ErrorKind::kUsage, "METRICSFM_CORPUS_SET: unknown setting \"" + key + "\"");
   }
   so.Check();
@@ -155,7 +158,7 @@ Row ScaleOne(const PointCloud& cloud, const Reconstruction* cameras, const Simil
     in.model = cameras;
     MetricOptions mo;
     mo.priors = priors;
-    ApplySettings(std::getenv("METRICSFM_CORPUS_SET"), mo.scale, mo.priors);
+    ApplySettings(std::getenv("METRICSFM_CORPUS_SET"), mo);
     mo.scale.accept_best = true;
     const MetricResult m = ComputeMetric(in, mo);
     r.status = m.status;
