@@ -164,6 +164,20 @@ TEST(DenseFusion, ExactSyntheticDepthsFuseOntoTheSurface) {
   EXPECT_LT(score.fit_rms_m, 1e-6);
   EXPECT_GT(score.within_2cm, 0.99) << score.Text();
   EXPECT_LT(score.median_error_m, 0.005) << score.Text();
+  // Exact depths sit on every surface; the same cloud 1 cm further along x stands 1 cm in front of
+  // the wall facing +x, 1 cm behind the one facing -x, and on the others (the scorer's offsets).
+  EXPECT_LT(std::abs(score.floor_offset_m), 1e-3) << score.Text();
+  for (double o : score.wall_offset_m) EXPECT_LT(std::abs(o), 1e-3) << score.Text();
+  ASSERT_NEAR(score.fit_scale, 1.0, 1e-6);  // the model is in the truth's frame: a shift there is a shift in metres
+  PointCloud moved = fused;
+  for (auto& p : moved.positions) p.x() += 0.01f;
+  const test::DenseScore shifted =
+      test::ScoreDense(moved, und, dir / "scene" / "truth.json", ReadPly(dir / "scene" / "scan.ply"), scene);
+  EXPECT_NEAR(shifted.wall_offset_m[0], 0.01, 2e-3) << shifted.Text();
+  EXPECT_NEAR(shifted.wall_offset_m[1], -0.01, 2e-3) << shifted.Text();
+  EXPECT_LT(std::abs(shifted.wall_offset_m[2]), 2e-3) << shifted.Text();
+  EXPECT_LT(std::abs(shifted.wall_offset_m[3]), 2e-3) << shifted.Text();
+  EXPECT_LT(std::abs(shifted.floor_offset_m), 2e-3) << shifted.Text();
 }
 
 // The whole stage on a reconstructed generated room: our PatchMatch, fused by COLMAP, scored

@@ -54,7 +54,9 @@ std::string DenseScore::Text() const {
     << "% ceiling " << 100 * completeness_ceiling << "% furniture " << 100 * completeness_furniture
     << "%; walls are " << 100 * visible_walls_share << "% of the visible surface) within_2cm by surface (floor " << 100 * within_2cm_floor << "% walls " << 100 * within_2cm_walls
     << "% furniture " << 100 * within_2cm_furniture << "%, walls hold " << 100 * walls_share
-    << "% of the points) median_error=" << 100 * median_error_m << "cm fit_rms=" << 100 * fit_rms_m << "cm";
+    << "% of the points) median_error=" << 100 * median_error_m << "cm fit_rms=" << 100 * fit_rms_m
+    << "cm offsets_cm floor=" << 100 * floor_offset_m << " walls=" << 100 * wall_offset_m[0] << ","
+    << 100 * wall_offset_m[1] << "," << 100 * wall_offset_m[2] << "," << 100 * wall_offset_m[3];
   return s.str();
 }
 
@@ -101,6 +103,7 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
     return nz > 0.9f ? 0 : nz < -0.9f ? 2 : 1;
   };
   std::size_t kind_fused[4] = {0, 0, 0, 0}, kind_in2[4] = {0, 0, 0, 0};
+  std::vector<double> offsets[5];  // signed, on the floor and on the walls facing +x, -x, +y, -y
   for (std::size_t i = 0; i < pts.size(); ++i) {
     float best = 1e9f;
     std::int64_t nearest = -1;
@@ -118,12 +121,26 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
     errors[i] = best;
     in2 += best <= 0.02f;
     in5 += best <= 0.05f;
+    if (nearest >= 0 && scan.has_normals() && kind_of(std::size_t(nearest)) <= 1) {
+      const Eigen::Vector3f& n = scan.normals[std::size_t(nearest)];
+      const int side = kind_of(std::size_t(nearest)) == 0 ? 4
+                       : std::abs(n.x()) > std::abs(n.y()) ? (n.x() > 0 ? 0 : 1)
+                                                           : (n.y() > 0 ? 2 : 3);
+      offsets[side].push_back(n.dot(pts[i] - scan.positions[std::size_t(nearest)]));
+    }
     if (nearest >= 0) {
       const int kind = kind_of(std::size_t(nearest));
       ++kind_fused[kind];
       kind_in2[kind] += best <= 0.02f;
     }
   }
+  auto median = [](std::vector<double>& v) {
+    if (v.empty()) return std::nan("");
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  for (int w = 0; w < 4; ++w) score.wall_offset_m[w] = median(offsets[w]);
+  score.floor_offset_m = median(offsets[4]);
   double* acc[4] = {&score.within_2cm_floor, &score.within_2cm_walls, &score.within_2cm_ceiling,
                     &score.within_2cm_furniture};
   for (int i = 0; i < 4; ++i)

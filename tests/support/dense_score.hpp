@@ -4,6 +4,7 @@
 // fused point).
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -24,6 +25,11 @@ struct DenseScore {
   double within_2cm_floor = -1, within_2cm_walls = -1, within_2cm_ceiling = -1, within_2cm_furniture = -1;
   double walls_share = 0;
   double visible_walls_share = 0;         // walls' share of the visible scan points (completeness)
+  // Median signed distance (m) of the fused points whose nearest true surface is the floor, and of
+  // those on the walls facing +x, -x, +y, -y, along the surface's normal (towards the free space
+  // it was seen from; NaN where none): a wall whose points all sit behind it is biased, not noisy.
+  double floor_offset_m = std::nan("");
+  double wall_offset_m[4] = {std::nan(""), std::nan(""), std::nan(""), std::nan("")};
   double fit_rms_m = 0, fit_scale = 0;    // camera-centre similarity
   std::string Text() const;
 };
