@@ -13,9 +13,7 @@
 namespace metricsfm::dense {
 namespace {
 
-constexpr float kMaxCost = kMaxWindowCost;
 constexpr int kMaxSources = 16;
-constexpr int kMaxSamples = kMaxWindowSamples;
 
 // Small fast generator (xorshift64*); seeded per image so results do not depend on threads.
 struct Rng {
@@ -55,16 +53,12 @@ class PlaneCost {
       sources_.push_back(src);
     }
     best_ = std::clamp(opt.best_sources, 1, std::max(1, int(sources_.size())));
-    radius_ = opt.window_radius;
-    step_ = std::max(1, opt.window_step);
-    side_ = 2 * (radius_ / step_) + 1;
-    n_ = side_ * side_;
-    if (n_ > kMaxSamples) {  // keep the sample count bounded whatever the options say
-      side_ = 11;
-      n_ = 121;
-      step_ = std::max(1, (2 * radius_) / 10);
+    int step = std::max(1, opt.window_step), side = 2 * (opt.window_radius / step) + 1;
+    if (side * side > kMaxWindowSamples) {  // keep the sample count bounded whatever the options say
+      side = 11;
+      step = std::max(1, (2 * opt.window_radius) / 10);
     }
-    grid_ = SampleGrid(side_, step_);
+    grid_ = SampleGrid(side, step);
     fx_inv_ = r.Kinv(0, 0);
     fy_inv_ = r.Kinv(1, 1);
     cx_ = r.K(0, 2);
@@ -72,8 +66,8 @@ class PlaneCost {
   }
 
   bool HasSources() const { return !sources_.empty(); }
-  int margin() const { return (side_ / 2) * step_; }
-  int samples() const { return n_; }
+  int margin() const { return (grid_.side / 2) * grid_.step; }
+  int samples() const { return grid_.n; }
 
   Eigen::Vector3f Ray(float u, float v) const { return {(u - cx_) * fx_inv_, (v - cy_) * fy_inv_, 1.0f}; }
 
@@ -81,32 +75,32 @@ class PlaneCost {
   float Reference(int u, int v, float* rhat) const {
     const float* img = ref_.gray.ptr<float>(0);
     const int stride = int(ref_.gray.step1());
-    const int half = side_ / 2;
+    const int half = grid_.side / 2, step = grid_.step, n = grid_.n;
     float sum = 0;
     int k = 0;
     for (int dy = -half; dy <= half; ++dy)
       for (int dx = -half; dx <= half; ++dx) {
-        const float val = img[(v + dy * step_) * stride + (u + dx * step_)];
+        const float val = img[(v + dy * step) * stride + (u + dx * step)];
         rhat[k++] = val;
         sum += val;
       }
-    const float mean = sum / float(n_);
+    const float mean = sum / float(n);
     float ss = 0;
-    for (int i = 0; i < n_; ++i) {
+    for (int i = 0; i < n; ++i) {
       rhat[i] -= mean;
       ss += rhat[i] * rhat[i];
     }
     const float norm = std::sqrt(ss);
     if (norm > 0)
-      for (int i = 0; i < n_; ++i) rhat[i] /= norm;
-    return std::sqrt(ss / float(n_));
+      for (int i = 0; i < n; ++i) rhat[i] /= norm;
+    return std::sqrt(ss / float(n));
   }
 
   // Cost of the plane through depth d along pixel (u, v)'s ray with camera-frame normal n.
   float Cost(int u, int v, const float* rhat, float d, const Eigen::Vector3f& n) const {
     const Eigen::Vector3f ray = Ray(float(u), float(v));
     const float c = d * n.dot(ray);  // n . X0 with X0 = d * ray
-    if (!(c < -1e-6f)) return kMaxCost;
+    if (!(c < -1e-6f)) return kMaxWindowCost;
     // H = A + b m^T with m = K_ref^-T n / c.
     const float m0 = n.x() * fx_inv_ / c, m1 = n.y() * fy_inv_ / c;
     const float m2 = (n.z() - n.x() * cx_ * fx_inv_ - n.y() * cy_ * fy_inv_) / c;
@@ -120,9 +114,9 @@ class PlaneCost {
         H[s][i * 3 + 2] = src.A[i * 3 + 2] + src.b[i] * m2;
       }
     }
-    const int half = side_ / 2;
+    const float first = float(margin());  // the window's first sample is up and left of (u, v) by this
     float costs[kMaxSources];
-    WarpedWindowCosts(H, ns, float(u - half * step_), float(v - half * step_), grid_, rhat, images_, costs);
+    WarpedWindowCosts(H, ns, float(u) - first, float(v) - first, grid_, rhat, images_, costs);
     // Mean of the best_ costs (partial selection sort: ns is small).
     float total = 0;
     for (int i = 0; i < best_; ++i) {
@@ -139,7 +133,7 @@ class PlaneCost {
   const View& ref_;
   std::vector<Source> sources_;
   SourceImage images_[kMaxSources];
-  int best_ = 1, radius_ = 3, step_ = 1, side_ = 7, n_ = 49;
+  int best_ = 1;
   SampleGrid grid_{7, 1};
   float fx_inv_ = 1, fy_inv_ = 1, cx_ = 0, cy_ = 0;
 };
@@ -175,7 +169,7 @@ DepthNormal PatchMatchView(const std::vector<View>& views, int ref_index, const 
 
   Rng rng(opt.seed * 1000003ull + std::uint64_t(ref_index));
   const std::size_t npix = std::size_t(W) * H;
-  std::vector<float> depth(npix, 0), best(npix, kMaxCost);
+  std::vector<float> depth(npix, 0), best(npix, kMaxWindowCost);
   std::vector<Eigen::Vector3f> normal(npix, Eigen::Vector3f(0, 0, -1));
   std::vector<std::uint8_t> textured(npix, 0);
   std::vector<float> rhat_all;  // reference windows, computed once per pixel

@@ -340,4 +340,3 @@ TEST(CliUsage, RunFromAVideo) {
   EXPECT_GE(registered, 4u);
   EXPECT_LE(registered, 6u);
 }
-

@@ -121,17 +121,17 @@ DenseScore ScoreDense(const PointCloud& fused, const Reconstruction& model, cons
     errors[i] = best;
     in2 += best <= 0.02f;
     in5 += best <= 0.05f;
-    if (nearest >= 0 && scan.has_normals() && kind_of(std::size_t(nearest)) <= 1) {
-      const Eigen::Vector3f& n = scan.normals[std::size_t(nearest)];
-      const int side = kind_of(std::size_t(nearest)) == 0 ? 4
-                       : std::abs(n.x()) > std::abs(n.y()) ? (n.x() > 0 ? 0 : 1)
-                                                           : (n.y() > 0 ? 2 : 3);
-      offsets[side].push_back(n.dot(pts[i] - scan.positions[std::size_t(nearest)]));
-    }
     if (nearest >= 0) {
       const int kind = kind_of(std::size_t(nearest));
       ++kind_fused[kind];
       kind_in2[kind] += best <= 0.02f;
+      if (kind <= 1 && scan.has_normals()) {  // floor or wall: the signed offset, by wall orientation
+        const Eigen::Vector3f& n = scan.normals[std::size_t(nearest)];
+        const int side = kind == 0 ? 4
+                         : std::abs(n.x()) > std::abs(n.y()) ? (n.x() > 0 ? 0 : 1)
+                                                             : (n.y() > 0 ? 2 : 3);
+        offsets[side].push_back(n.dot(pts[i] - scan.positions[std::size_t(nearest)]));
+      }
     }
   }
   auto median = [](std::vector<double>& v) {
