@@ -131,7 +131,13 @@ void ApplySettings(const char* spec, MetricOptions& mo) {
     else if (key == "use_room_priors") so.use_room_priors = v != 0;
     else if (key == "background_weight") priors.background_weight = v;
     else if (key == "refine") mo.refine = v != 0;  // 0: the estimator's scale as it is, no Ceres refinement
-    else throw Error(ErrorKind::kUsage, "METRICSFM_CORPUS_SET: unknown setting \"" + key + "\"");
+    else if (key.rfind("sd.", 0) == 0 || key.rfind("mean.", 0) == 0) {  // one class's spread or mean, metres
+      const bool sd = key[0] == 's';
+      const std::string cls = key.substr(sd ? 3 : 5);
+      auto it = std::find_if(priors.classes.begin(), priors.classes.end(), [&](const FurniturePrior& c) { return c.name == cls; });
+      if (it == priors.classes.end() || !(v > 0)) throw Error(ErrorKind::kUsage, "METRICSFM_CORPUS_SET: no class \"" + cls + "\" or not a positive value");
+      (sd ? it->sd : it->mean) = v;
+    } else throw Error(ErrorKind::kUsage, "METRICSFM_CORPUS_SET: unknown setting \"" + key + "\"");
   }
   so.Check();
 }

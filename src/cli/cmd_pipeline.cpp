@@ -92,6 +92,11 @@ void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
   cmd->add_option("--camera-params", o.camera_params, "Its parameters in COLMAP's order, comma-separated (e.g. fx,fy,cx,cy)")
       ->delimiter(',');
   cmd->add_flag("--fix-intrinsics", o.fix_intrinsics, "The mapper keeps focal length and distortion as given");
+  cmd->add_flag("--no-rematch-unregistered{false}", o.rematch_unregistered,
+                "Map once (default: images the largest model lacks are matched with every other image and the mapping "
+                "rerun when that links them)");
+  cmd->add_option("--rematch-max-pairs", o.rematch_max_pairs,
+                  "Skip that second pass when it would match more pairs than this (default 20000)");
   cmd->add_option("--dense-backend", c.dense_backend, "Dense stereo: auto (COLMAP's on CUDA builds, else ours), cpu or colmap")
       ->check(CLI::IsMember({"auto", "cpu", "colmap"}))
       ->capture_default_str();

@@ -1,10 +1,12 @@
 // The sparse stage's matching and mapping steps, and the names of their options.
 #include <algorithm>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/database.hpp"
+#include "metricsfm/sfm/retrieval.hpp"
 #include "metricsfm/stopwatch.hpp"
 #include "metricsfm/temp_files.hpp"
 #include "sparse_steps.hpp"
@@ -131,6 +133,78 @@ void RunColmapMapper(SparseRun& run, std::size_t images, const fs::path& images_
                     " images registered: no image pair with enough matches to start from (too little overlap or "
                     "texture; log: " + (run.ws.log_dir() / "mapping.log").string() + ")");
   }
+}
+
+struct RematchFigures {
+  std::size_t pairs = 0, verified = 0;
+  std::size_t registered_before = 0;  // in the largest model of the first mapping
+  bool over_budget = false, remapped = false, kept = false;
+};
+
+std::size_t VerifiedCount(const Database& db) {
+  std::size_t n = 0;
+  for (const auto& [pair, rows] : db.TwoViewGeometryPairs()) n += rows > 0;
+  return n;
+}
+
+// The pairs of images outside the largest model that no pairing tried, matched and verified with
+// our matcher; how many there were and how many verified.
+void MatchUnregistered(SparseRun& run, const Reconstruction& model, RematchFigures& fig) {
+  Database db(run.ws.database());
+  std::vector<std::uint32_t> ids;
+  for (const auto& im : db.ReadImages()) ids.push_back(im.image_id);
+  std::set<std::uint32_t> registered;
+  for (const auto& [id, im] : model.images) registered.insert(id);
+  ImagePairs matched;
+  for (const auto& [pair_id, rows] : db.MatchPairs()) matched.push_back(PairIdToImagePair(pair_id));
+  const std::optional<ImagePairs> found = UnregisteredPairs(ids, registered, matched, run.opt.rematch_max_pairs);
+  fig.over_budget = !found;
+  if (!found || found->empty()) return;
+  const ImagePairs& pairs = *found;
+  const std::size_t before = VerifiedCount(db);
+  MatchOptions mo = run.opt.match;
+  mo.threads = run.threads;
+  MatchAndVerify(db, pairs, mo);
+  fig.pairs = pairs.size();
+  fig.verified = VerifiedCount(db) - before;
+}
+
+// Images the first mapping left out of the largest model (a room seen from the next only through
+// its doorway, whose few pairs retrieval chose did not carry enough points across) get every pair
+// no pairing tried; when any verifies the mapping runs again, and its models replace the first
+// ones only when the largest holds more images.
+RematchFigures RematchUnregistered(SparseRun& run, std::size_t images, const fs::path& images_dir, MapperKind kind,
+                                   std::size_t& count, Reconstruction& model) {
+  RematchFigures fig;
+  fig.registered_before = model.images.size();
+  if (!run.opt.rematch_unregistered || model.images.size() >= images) return fig;
+  MatchUnregistered(run, model, fig);
+  if (fig.verified == 0) return fig;
+  const fs::path previous = run.ws.sparse_previous();
+  fs::remove_all(previous);
+  fs::rename(run.ws.sparse(), previous);
+  const auto restore = [&] {
+    fs::remove_all(run.ws.sparse());
+    fs::rename(previous, run.ws.sparse());
+  };
+  std::pair<std::size_t, Reconstruction> second;
+  try {
+    RunColmapMapper(run, images, images_dir, kind);
+    second = AdoptModels(run.ws);
+  } catch (...) {  // the first mapping is still a result
+    restore();
+    throw;
+  }
+  fig.remapped = true;
+  if (second.second.images.size() <= model.images.size()) {
+    restore();
+    return fig;
+  }
+  fs::remove_all(previous);
+  fig.kept = true;
+  count = second.first;
+  model = std::move(second.second);
+  return fig;
 }
 
 }  // namespace
@@ -261,6 +335,9 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
   const MapperKind kind = ResolveMapper(run.opt, n);
   // Named only when hierarchical, so that an incremental mapping keeps the fingerprint it had.
   if (kind == MapperKind::kHierarchical) options.Add("mapper", MapperKindName(kind)).Add("leaf_images", run.opt.leaf_images);
+  // Named only when not the default, so that earlier mappings keep the fingerprints they had.
+  if (!run.opt.rematch_unregistered) options.Add("rematch_unregistered", false);
+  else if (run.opt.rematch_max_pairs != SparseOptions{}.rematch_max_pairs) options.Add("rematch_max_pairs", run.opt.rematch_max_pairs);
   const std::string fp = Fingerprint(fp_matching + "|mapper|" + options.Text());
   if (run.ws.StageDone("mapping", fp) && HasModel(run.ws.sparse_model())) {
     run.summary.stages_skipped.push_back("mapping");
@@ -268,9 +345,12 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
   }
   run.ws.ClearStage("mapping");
   const Stopwatch clock;
-  TempFiles temp({run.ws.sparse_tmp(), run.ws.sparse_staged()});  // a failed mapping leaves neither
+  // A failed mapping leaves none of these; what a killed one left goes now.
+  TempFiles temp({run.ws.sparse_tmp(), run.ws.sparse_staged(), run.ws.sparse_previous()});
+  fs::remove_all(run.ws.sparse_previous());
   RunColmapMapper(run, n, images_dir, kind);
   auto [count, model] = AdoptModels(run.ws);
+  const RematchFigures rematch = count == 0 ? RematchFigures{} : RematchUnregistered(run, n, images_dir, kind, count, model);
   const std::string log = (run.ws.log_dir() / "mapping.log").string();
   if (count == 0 || model.images.size() < 3)
     throw Error(ErrorKind::kReconstructionFailed,
@@ -278,6 +358,9 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
                     " images registered: too little overlap or texture (log: " + log + ")");
   run.summary.models = count;
   std::vector<std::string> warnings;
+  if (rematch.over_budget)
+    warnings.push_back("images outside the largest model not matched again: more than " +
+                       std::to_string(run.opt.rematch_max_pairs) + " pairs");
   if (model.images.size() < n) {
     warnings.push_back(std::to_string(model.images.size()) + " of " + std::to_string(n) +
                        " images registered in the largest model (" + std::to_string(count) + " models)");
@@ -287,6 +370,10 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
                                  {"hierarchical", kind == MapperKind::kHierarchical ? 1.0 : 0.0},
                                  {"registered", static_cast<double>(model.images.size())},
                                  {"models", static_cast<double>(count)},
+                                 {"rematch_pairs", static_cast<double>(rematch.pairs)},
+                                 {"rematch_verified_pairs", static_cast<double>(rematch.verified)},
+                                 {"registered_first_mapping", static_cast<double>(rematch.registered_before)},
+                                 {"second_mapping", rematch.remapped ? (rematch.kept ? 1.0 : 0.5) : 0.0},
                                  {"points", static_cast<double>(model.points3D.size())},
                                  {"mean_reprojection_error_px", model.MeanReprojectionError()}},
                      options, warnings);

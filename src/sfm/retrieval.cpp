@@ -92,6 +92,22 @@ ImagePairs LoopPairs(const Eigen::MatrixXf& sim, const std::vector<std::uint32_t
   return MostSimilarPairs(far, order, k);
 }
 
+std::optional<ImagePairs> UnregisteredPairs(const std::vector<std::uint32_t>& ids, const std::set<std::uint32_t>& registered,
+                                            const ImagePairs& matched, std::size_t max_pairs) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+  for (const auto& [a, b] : matched) seen.insert(std::minmax(a, b));
+  ImagePairs out;
+  for (std::uint32_t outside : ids) {
+    if (registered.count(outside)) continue;
+    for (std::uint32_t other : ids) {
+      if (other == outside || !seen.insert(std::minmax(outside, other)).second) continue;
+      if (out.size() == max_pairs) return std::nullopt;
+      out.push_back(std::minmax(outside, other));
+    }
+  }
+  return out;
+}
+
 std::vector<int> ConnectedPieces(const std::vector<std::uint32_t>& ids, const ImagePairs& verified) {
   std::map<std::uint32_t, std::size_t> index;
   for (std::size_t i = 0; i < ids.size(); ++i) index[ids[i]] = i;

@@ -142,6 +142,45 @@ TEST(Reconstruct, RetrievalPairsRegisterAShuffledRoomWithAFractionOfThePairs) {
   EXPECT_EQ(matching()["capture_pairs"], 29 + 28 + 27.0);
 }
 
+TEST(Reconstruct, ImagesTheFirstMappingLeftOutAreMatchedAgainAndMapped) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  DemoRoom(dir.path());
+  // Two neighbours an image: too few pairs to carry the loop round the room in one model.
+  SparseOptions opt = DemoRoomOptions(dir.path());
+  opt.matcher = MatcherKind::kRetrieval;
+  opt.retrieval.neighbours = 2;
+  opt.retrieval.bridge_rounds = 0;
+  opt.rematch_unregistered = false;
+  Workspace once(dir / "once");
+  const std::size_t first = RunSparse(opt, once).registered;
+  ASSERT_LT(first, 30u) << "the scene no longer leaves images out: the test needs another";
+  auto mapping = [](const Workspace& ws) { return nlohmann::json::parse(ReadFileToString(ws.report()))["stages"]["mapping"]; };
+  EXPECT_EQ(mapping(once)["second_mapping"], 0.0);
+
+  opt.rematch_unregistered = true;
+  Workspace ws(dir / "ws");
+  const SparseSummary s = RunSparse(opt, ws);
+  const auto m = mapping(ws);
+  EXPECT_EQ(m["registered_first_mapping"], static_cast<double>(first));
+  EXPECT_GT(s.registered, first);
+  EXPECT_GE(s.registered, first + 10) << "first mapping " << first;  // 13 -> 25 here; exhaustive pairs: 30
+  EXPECT_EQ(m["second_mapping"], 1.0) << "the second mapping's model kept";
+  // Every pair of a left-out image with an image it was not paired with: at most 29 each.
+  EXPECT_GT(m["rematch_pairs"].get<double>(), 0.0);
+  EXPECT_LE(m["rematch_pairs"].get<double>(), (30.0 - first) * 29);
+  EXPECT_GT(m["rematch_verified_pairs"].get<double>(), 0.0);
+  EXPECT_EQ(ReadModel(ws.sparse_model()).images.size(), s.registered);
+  EXPECT_FALSE(fs::exists(ws.sparse_previous())) << "the first mapping's models are not left behind";
+  // Resumed as it is; a budget too small for the pass maps once and says why.
+  EXPECT_EQ(RunSparse(opt, ws).stages_skipped.back(), "mapping");
+  opt.rematch_max_pairs = 10;
+  Workspace small(dir / "small");
+  EXPECT_EQ(RunSparse(opt, small).registered, first);
+  const auto warnings = nlohmann::json::parse(ReadFileToString(small.report()))["stage_warnings"]["mapping"].dump();
+  EXPECT_NE(warnings.find("not matched again: more than 10 pairs"), std::string::npos) << warnings;
+}
+
 // The widest gap in name order that a verified pair spans.
 std::size_t WidestVerifiedGap(const Workspace& ws) {
   const Database db(ws.database());

@@ -122,6 +122,20 @@ TEST(Retrieval, PiecesAndThePairsThatMightJoinThem) {
   EXPECT_EQ(UnionOfPairs({{{2, 1}, {1, 2}}, {{3, 3}, {1, 3}}}), (ImagePairs{{1, 2}, {1, 3}}));
 }
 
+TEST(Retrieval, ImagesOutsideTheModelArePairedWithEveryImageNotTriedYet) {
+  const std::vector<std::uint32_t> ids = {1, 2, 3, 4, 5};
+  const std::set<std::uint32_t> registered = {1, 2, 3};
+  // 4-1 was tried (given reversed), 4-5 too; 5 is outside as well, so 4-5 must not come twice.
+  const auto pairs = UnregisteredPairs(ids, registered, {{1, 4}, {5, 4}, {1, 2}}, 100);
+  ASSERT_TRUE(pairs);
+  EXPECT_EQ(*pairs, (ImagePairs{{2, 4}, {3, 4}, {1, 5}, {2, 5}, {3, 5}}));
+  const auto none = UnregisteredPairs(ids, {1, 2, 3, 4, 5}, {}, 0);
+  ASSERT_TRUE(none) << "all registered: nothing to do, whatever the budget";
+  EXPECT_TRUE(none->empty());
+  EXPECT_EQ(UnregisteredPairs(ids, registered, {{1, 4}, {5, 4}, {1, 2}}, 5).value().size(), 5u) << "exactly the budget";
+  EXPECT_FALSE(UnregisteredPairs(ids, registered, {{1, 4}, {5, 4}, {1, 2}}, 4)) << "over the budget";
+}
+
 TEST(Retrieval, LoopPairsReachOnlyBeyondTheSequentialWindow) {
   // Twelve frames of a loop: each most similar to its neighbours in time, and frames 0-1 to 10-11
   // (the loop's end sees its start) a little less so.

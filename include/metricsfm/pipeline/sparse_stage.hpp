@@ -56,6 +56,12 @@ struct SparseOptions {
   // little and results downstream with them.
   double global_ba_ratio = 0;
   std::size_t wide_global_ba_above = 100;
+  // Images the largest model lacks (a room seen from the next only through its doorway) are
+  // matched with every image they were not paired with, and the mapping is run again when any of
+  // those pairs verifies; skipped when that would be more than rematch_max_pairs pairs
+  // (--no-rematch-unregistered: one mapping as it came out).
+  bool rematch_unregistered = true;
+  std::size_t rematch_max_pairs = 20000;
   // A known calibration, as COLMAP's ImageReader.camera_model / camera_params: every camera gets
   // this model (a COLMAP name, e.g. "PINHOLE") and these parameters in COLMAP's order instead of
   // SIMPLE_RADIAL from EXIF. Empty: estimated by the mapper from the EXIF or default prior.

@@ -40,6 +40,7 @@ class Workspace {
   std::filesystem::path sparse_model() const { return root_ / "sparse" / "0"; }
   std::filesystem::path sparse_tmp() const { return root_ / "sparse.tmp"; }
   std::filesystem::path sparse_staged() const { return root_ / "sparse.new"; }
+  std::filesystem::path sparse_previous() const { return root_ / "sparse.previous"; }  // while a second mapping runs
   // dense
   std::filesystem::path dense() const { return root_ / "dense"; }
   std::filesystem::path dense_tmp() const { return root_ / "dense.tmp"; }

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -73,6 +75,12 @@ ImagePairs MostSimilarPairs(const Eigen::MatrixXf& similarity, const std::vector
 // `window` places from it in `order` (row i of `similarity` is order[i]'s image), where sequential
 // pairs never reach; (smaller, larger) id pairs without repeats.
 ImagePairs LoopPairs(const Eigen::MatrixXf& similarity, const std::vector<std::uint32_t>& order, int k, int window);
+
+// Pairs for a second verification pass after mapping: each image of `ids` outside `registered`
+// with every other image of `ids`, as (smaller, larger) id pairs, without the pairs in `matched`
+// and without repeats; nullopt when there would be more than max_pairs.
+std::optional<ImagePairs> UnregisteredPairs(const std::vector<std::uint32_t>& ids, const std::set<std::uint32_t>& registered,
+                             const ImagePairs& matched, std::size_t max_pairs);
 
 // Connected pieces of the graph whose edges are `verified` pairs: piece index of each id in `ids`.
 std::vector<int> ConnectedPieces(const std::vector<std::uint32_t>& ids, const ImagePairs& verified);
