@@ -1,5 +1,7 @@
 // The sparse stage's matching and mapping steps, and the names of their options.
 #include <algorithm>
+#include <fstream>
+#include <map>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -147,6 +149,23 @@ std::size_t VerifiedCount(const Database& db) {
   return n;
 }
 
+// COLMAP's matcher on a list of pairs (`matches_importer`), for --matching-backend colmap.
+void MatchPairsWithColmap(SparseRun& run, const Database& db, const ImagePairs& pairs) {
+  std::map<std::uint32_t, std::string> name;
+  for (const auto& im : db.ReadImages()) name[im.image_id] = im.name;
+  const fs::path list = run.ws.rematch_pairs();
+  TempFiles temp({list});
+  {
+    std::ofstream out(list);
+    for (const auto& [a, b] : pairs) out << name.at(a) << ' ' << name.at(b) << '\n';
+    if (!out) throw Error(ErrorKind::kInternal, "cannot write " + list.string());
+  }
+  run.colmap.Run("mapping", "matches_importer",
+                 {"--database_path", run.ws.database().string(), "--match_list_path", list.string(), "--match_type",
+                  "pairs", "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", std::to_string(run.threads)},
+                 run.run_opts);
+}
+
 // The pairs of images outside the largest model that no pairing tried, matched and verified with
 // our matcher; how many there were and how many verified.
 void MatchUnregistered(SparseRun& run, const Reconstruction& model, RematchFigures& fig) {
@@ -162,9 +181,13 @@ void MatchUnregistered(SparseRun& run, const Reconstruction& model, RematchFigur
   if (!found || found->empty()) return;
   const ImagePairs& pairs = *found;
   const std::size_t before = VerifiedCount(db);
-  MatchOptions mo = run.opt.match;
-  mo.threads = run.threads;
-  MatchAndVerify(db, pairs, mo);
+  if (run.opt.matching_backend == MatchingBackend::kColmap) {
+    MatchPairsWithColmap(run, db, pairs);
+  } else {
+    MatchOptions mo = run.opt.match;
+    mo.threads = run.threads;
+    MatchAndVerify(db, pairs, mo);
+  }
   fig.pairs = pairs.size();
   fig.verified = VerifiedCount(db) - before;
 }

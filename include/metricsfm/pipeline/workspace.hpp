@@ -41,6 +41,7 @@ class Workspace {
   std::filesystem::path sparse_tmp() const { return root_ / "sparse.tmp"; }
   std::filesystem::path sparse_staged() const { return root_ / "sparse.new"; }
   std::filesystem::path sparse_previous() const { return root_ / "sparse.previous"; }  // while a second mapping runs
+  std::filesystem::path rematch_pairs() const { return root_ / "rematch_pairs.txt"; }  // COLMAP matcher's list, while it runs
   // dense
   std::filesystem::path dense() const { return root_ / "dense"; }
   std::filesystem::path dense_tmp() const { return root_ / "dense.tmp"; }
