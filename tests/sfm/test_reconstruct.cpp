@@ -211,6 +211,7 @@ TEST(Reconstruct, SequentialPairsCloseTheWalksLoopByRetrieval) {
   EXPECT_GE(WidestVerifiedGap(ws), 25u);
 
   opt.retrieval.loop_neighbours = 0;
+  opt.rematch_unregistered = false;  // what the pairing alone verifies (a second pass would pair left-out images widely)
   EXPECT_EQ(RunSparse(opt, ws).stages_run, (std::vector<std::string>{"matching", "mapping"}));
   EXPECT_LE(WidestVerifiedGap(ws), 20u) << "sequential pairs alone never reach round the loop";
   EXPECT_FALSE(nlohmann::json::parse(ReadFileToString(ws.report()))["stages"]["matching"].contains("loop_pairs"));
