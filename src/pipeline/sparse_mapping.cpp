@@ -166,8 +166,8 @@ void MatchPairsWithColmap(SparseRun& run, const Database& db, const ImagePairs& 
                  run.run_opts);
 }
 
-// The pairs of images outside the largest model that no pairing tried, matched and verified with
-// our matcher; how many there were and how many verified.
+// The pairs of images outside the largest model that no pairing tried, matched and verified by the
+// pairing's own backend; how many there were and how many verified.
 void MatchUnregistered(SparseRun& run, const Reconstruction& model, RematchFigures& fig) {
   Database db(run.ws.database());
   std::vector<std::uint32_t> ids;
@@ -214,7 +214,7 @@ RematchFigures RematchUnregistered(SparseRun& run, std::size_t images, const fs:
   try {
     RunColmapMapper(run, images, images_dir, kind);
     second = AdoptModels(run.ws);
-  } catch (...) {  // the first mapping is still a result
+  } catch (...) {  // the workspace keeps the first mapping's models
     restore();
     throw;
   }
