@@ -8,6 +8,7 @@
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/io/database.hpp"
+#include "metricsfm/pipeline/artifacts.hpp"
 #include "metricsfm/sfm/retrieval.hpp"
 #include "metricsfm/stopwatch.hpp"
 #include "metricsfm/temp_files.hpp"
@@ -230,6 +231,26 @@ RematchFigures RematchUnregistered(SparseRun& run, std::size_t images, const fs:
   return fig;
 }
 
+// WS/sparse_models.json from the models now in WS/sparse, in the user's names.
+void WriteModelsList(const Workspace& ws, const IngestResult& in) {
+  std::map<std::string, std::string> user;  // safe name (COLMAP's) -> the user's
+  for (const auto& im : in.images) user[im.file] = im.name;
+  SparseModelsList list;
+  std::set<std::string> placed;
+  for (int i = 0; HasModel(ws.sparse() / std::to_string(i)); ++i) {
+    std::vector<std::string> names;
+    for (const auto& [id, im] : ReadModel(ws.sparse() / std::to_string(i)).images) {
+      const auto it = user.find(im.name);
+      names.push_back(it == user.end() ? im.name : it->second);
+      placed.insert(im.name);
+    }
+    list.models.push_back(std::move(names));
+  }
+  for (const auto& im : in.images)
+    if (!placed.count(im.file)) list.unregistered.push_back(im.name);
+  WriteSparseModelsList(ws.sparse_models_list(), list);
+}
+
 }  // namespace
 
 MatcherKind ParseMatcherKind(const std::string& name, const std::string& flag) {
@@ -380,6 +401,7 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
                 std::to_string(count == 0 ? 0 : model.images.size()) + " of " + std::to_string(n) +
                     " images registered: too little overlap or texture (log: " + log + ")");
   run.summary.models = count;
+  WriteModelsList(run.ws, in);
   std::vector<std::string> warnings;
   if (rematch.over_budget)
     warnings.push_back("images outside the largest model not matched again: more than " +

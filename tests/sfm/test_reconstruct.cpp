@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <set>
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -12,6 +13,7 @@
 
 #include "metricsfm/error.hpp"
 #include "metricsfm/io.hpp"
+#include "metricsfm/pipeline/artifacts.hpp"
 #include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
 #include "support/test_util.hpp"
@@ -157,6 +159,20 @@ TEST(Reconstruct, ImagesTheFirstMappingLeftOutAreMatchedAgainAndMapped) {
   ASSERT_LT(first, 30u) << "the scene no longer leaves images out: the test needs another";
   auto mapping = [](const Workspace& ws) { return nlohmann::json::parse(ReadFileToString(ws.report()))["stages"]["mapping"]; };
   EXPECT_EQ(mapping(once)["second_mapping"], 0.0);
+  // WS/sparse_models.json: every image once, in a model or left out, the largest model first.
+  const SparseModelsList list = ReadSparseModelsList(once.sparse_models_list());
+  ASSERT_FALSE(list.models.empty());
+  EXPECT_EQ(list.models[0].size(), first);
+  std::set<std::string> seen(list.unregistered.begin(), list.unregistered.end());
+  std::size_t listed = list.unregistered.size();
+  for (const auto& m : list.models) {
+    EXPECT_LE(m.size(), first);
+    listed += m.size();
+    seen.insert(m.begin(), m.end());
+  }
+  EXPECT_EQ(seen.size(), 30u) << "every image named";
+  EXPECT_GE(listed, 30u);
+  EXPECT_TRUE(seen.count("img_0000.png") || seen.count("img_0000.jpg"));
 
   opt.rematch_unregistered = true;
   Workspace ws(dir / "ws");
@@ -171,6 +187,8 @@ TEST(Reconstruct, ImagesTheFirstMappingLeftOutAreMatchedAgainAndMapped) {
   EXPECT_LE(m["rematch_pairs"].get<double>(), (30.0 - first) * 29);
   EXPECT_GT(m["rematch_verified_pairs"].get<double>(), 0.0);
   EXPECT_EQ(ReadModel(ws.sparse_model()).images.size(), s.registered);
+  const SparseModelsList after = ReadSparseModelsList(ws.sparse_models_list());
+  EXPECT_EQ(after.models.at(0).size(), s.registered) << "the list follows the second mapping";
   EXPECT_FALSE(fs::exists(ws.sparse_previous())) << "the first mapping's models are not left behind";
   // Resumed as it is; a budget too small for the pass maps once and says why.
   EXPECT_EQ(RunSparse(opt, ws).stages_skipped.back(), "mapping");

@@ -26,6 +26,16 @@ struct IngestList {
 void WriteIngestList(const std::filesystem::path& file, const IngestResult& ingest, const std::filesystem::path& folder);
 IngestList ReadIngestList(const std::filesystem::path& file);
 
+// ---------------------------------------------------------------- WS/sparse_models.json
+// Which images each of COLMAP's models holds (the user's names; models[0] is WS/sparse/0, the
+// result) and which images no model holds, so a user can see what was left out and where.
+struct SparseModelsList {
+  std::vector<std::vector<std::string>> models;
+  std::vector<std::string> unregistered;  // in ingest order
+};
+void WriteSparseModelsList(const std::filesystem::path& file, const SparseModelsList& list);
+SparseModelsList ReadSparseModelsList(const std::filesystem::path& file);
+
 // ---------------------------------------------------------------- WS/aligned/
 // alignment.json, segments.json, segments.ply (the labels), cloud.ply (the aligned cloud); the
 // JSON files are written last, so a reader never sees a segments.json without its clouds.

@@ -38,6 +38,7 @@ class Workspace {
   std::filesystem::path colmap_vocab_tree() const { return root_ / "vocab_tree.bin"; }
   std::filesystem::path sparse() const { return root_ / "sparse"; }
   std::filesystem::path sparse_model() const { return root_ / "sparse" / "0"; }
+  std::filesystem::path sparse_models_list() const { return root_ / "sparse_models.json"; }
   std::filesystem::path sparse_tmp() const { return root_ / "sparse.tmp"; }
   std::filesystem::path sparse_staged() const { return root_ / "sparse.new"; }
   std::filesystem::path sparse_previous() const { return root_ / "sparse.previous"; }  // while a second mapping runs
