@@ -231,21 +231,24 @@ RematchFigures RematchUnregistered(SparseRun& run, std::size_t images, const fs:
   return fig;
 }
 
-// WS/sparse_models.json from the models now in WS/sparse, in the user's names.
-void WriteModelsList(const Workspace& ws, const IngestResult& in) {
+// WS/sparse_models.json from the models now in WS/sparse (`largest` is sparse/0, already read),
+// in the user's names.
+void WriteModelsList(const Workspace& ws, const IngestResult& in, const Reconstruction& largest) {
   std::map<std::string, std::string> user;  // safe name (COLMAP's) -> the user's
   for (const auto& im : in.images) user[im.file] = im.name;
   SparseModelsList list;
   std::set<std::string> placed;
-  for (int i = 0; HasModel(ws.sparse() / std::to_string(i)); ++i) {
+  const auto add = [&](const Reconstruction& m) {
     std::vector<std::string> names;
-    for (const auto& [id, im] : ReadModel(ws.sparse() / std::to_string(i)).images) {
+    for (const auto& [id, im] : m.images) {
       const auto it = user.find(im.name);
       names.push_back(it == user.end() ? im.name : it->second);
       placed.insert(im.name);
     }
     list.models.push_back(std::move(names));
-  }
+  };
+  add(largest);
+  for (int i = 1; HasModel(ws.sparse() / std::to_string(i)); ++i) add(ReadModel(ws.sparse() / std::to_string(i)));
   for (const auto& im : in.images)
     if (!placed.count(im.file)) list.unregistered.push_back(im.name);
   WriteSparseModelsList(ws.sparse_models_list(), list);
@@ -343,8 +346,7 @@ std::string RunMatching(SparseRun& run, const IngestResult& in, const std::strin
   else if (ours) MatchWithOurs(run, kind);
   else MatchWithColmap(run, kind);
   const Database db(run.ws.database());
-  std::size_t verified = 0;
-  for (const auto& [pair, rows] : db.TwoViewGeometryPairs()) verified += rows > 0;
+  const std::size_t verified = VerifiedCount(db);
   std::vector<std::pair<std::string, double>> figures = {
       {"seconds", clock.Seconds()}, {"pairs", static_cast<double>(db.NumRows("matches"))},
       {"verified_pairs", static_cast<double>(verified)}, {"colmap_matcher", ours ? 0.0 : 1.0},
@@ -401,7 +403,7 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
                 std::to_string(count == 0 ? 0 : model.images.size()) + " of " + std::to_string(n) +
                     " images registered: too little overlap or texture (log: " + log + ")");
   run.summary.models = count;
-  WriteModelsList(run.ws, in);
+  WriteModelsList(run.ws, in, model);
   std::vector<std::string> warnings;
   if (rematch.over_budget)
     warnings.push_back("images outside the largest model not matched again: more than " +
