@@ -81,6 +81,9 @@ void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
                   "Mapper: a global bundle adjustment each time the model grows by this factor (1 to 100; 0: "
                   "auto, COLMAP's 1.1 up to 100 images, 1.4 beyond)")
       ->capture_default_str();
+  cmd->add_option("--mapper-min-pose-inliers", o.min_pose_inliers,
+                  "Mapper: 2D-3D inliers an image needs to be registered (6 or more; COLMAP's own is 30)")
+      ->capture_default_str();
   cmd->add_option("--max-features", o.features.max_features, "SIFT features per image (100 to 100000)")
       ->capture_default_str();
   cmd->add_flag("!--plain-sift", o.features.root_sift, "L2-normalised SIFT instead of RootSIFT");

@@ -20,6 +20,7 @@ namespace metricsfm {
 namespace {
 
 constexpr double kColmapGlobalBaRatio = 1.1;  // COLMAP's default step between global adjustments
+constexpr int kColmapMinPoseInliers = 30;    // COLMAP's Mapper.abs_pose_min_num_inliers
 constexpr double kWideGlobalBaRatio = 1.4;    // its video preset's
 
 void MatchWithColmap(SparseRun& run, MatcherKind kind) {
@@ -120,7 +121,8 @@ void RunColmapMapper(SparseRun& run, std::size_t images, const fs::path& images_
   ratio_text.imbue(std::locale::classic());
   ratio_text << ResolveGlobalBaRatio(run.opt, images);
   const std::string ratio = ratio_text.str();
-  args.insert(args.end(), {"--Mapper.ba_global_images_ratio", ratio, "--Mapper.ba_global_points_ratio", ratio});
+  args.insert(args.end(), {"--Mapper.ba_global_images_ratio", ratio, "--Mapper.ba_global_points_ratio", ratio,
+                           "--Mapper.abs_pose_min_num_inliers", std::to_string(run.opt.min_pose_inliers)});
   if (kind == MapperKind::kHierarchical)
     // One thread a cluster: the clusters run side by side, as many as there are threads.
     args.insert(args.end(), {"--num_workers", threads, "--leaf_max_num_images", std::to_string(run.opt.leaf_images),
@@ -378,6 +380,7 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
   // Named only when not COLMAP's own, so that such a mapping keeps the fingerprint it had.
   const double ratio = ResolveGlobalBaRatio(run.opt, n);
   if (ratio != kColmapGlobalBaRatio) options.Add("global_ba_ratio", ratio);
+  if (run.opt.min_pose_inliers != kColmapMinPoseInliers) options.Add("min_pose_inliers", run.opt.min_pose_inliers);
   const MapperKind kind = ResolveMapper(run.opt, n);
   // Named only when hierarchical, so that an incremental mapping keeps the fingerprint it had.
   if (kind == MapperKind::kHierarchical) options.Add("mapper", MapperKindName(kind)).Add("leaf_images", run.opt.leaf_images);

@@ -250,6 +250,7 @@ void SparseOptions::Check() const {
   CheckRange("SparseOptions.rematch_max_pairs", static_cast<double>(rematch_max_pairs), 0.0, 1e8);
   CheckRange("SparseOptions.sequential_overlap", sequential_overlap, 1, 100000);
   CheckRange("--mapper-leaf-images", leaf_images, 10, 1000000);
+  CheckRange("--mapper-min-pose-inliers", min_pose_inliers, 6, 10000);
   if (global_ba_ratio != 0) CheckRange("--mapper-global-ba-ratio", global_ba_ratio, 1.0, 100.0);
   CheckThreads("--threads", threads);
   for (double p : camera_params)

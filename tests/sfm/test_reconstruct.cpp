@@ -16,6 +16,8 @@
 #include "metricsfm/pipeline/artifacts.hpp"
 #include "metricsfm/pipeline/sparse_stage.hpp"
 #include "metricsfm/synth.hpp"
+#include "support/dense_score.hpp"
+#include "support/similarity_fit.hpp"
 #include "support/test_util.hpp"
 
 using namespace metricsfm;
@@ -148,12 +150,14 @@ TEST(Reconstruct, ImagesTheFirstMappingLeftOutAreMatchedAgainAndMapped) {
   METRICSFM_REQUIRE_COLMAP();
   test::TempDir dir;
   DemoRoom(dir.path());
-  // Two neighbours an image: too few pairs to carry the loop round the room in one model.
+  // Two neighbours an image: too few pairs to carry the loop round the room in one model at
+  // COLMAP's 30 pose inliers (at the default 12 these pairs register all 30 images at once).
   SparseOptions opt = DemoRoomOptions(dir.path());
   opt.matcher = MatcherKind::kRetrieval;
   opt.retrieval.neighbours = 2;
   opt.retrieval.bridge_rounds = 0;
   opt.rematch_unregistered = false;
+  opt.min_pose_inliers = 30;
   Workspace once(dir / "once");
   const std::size_t first = RunSparse(opt, once).registered;
   ASSERT_LT(first, 30u) << "the scene no longer leaves images out: the test needs another";
@@ -197,6 +201,48 @@ TEST(Reconstruct, ImagesTheFirstMappingLeftOutAreMatchedAgainAndMapped) {
   EXPECT_EQ(RunSparse(opt, small).registered, first);
   const auto warnings = nlohmann::json::parse(ReadFileToString(small.report()))["stage_warnings"]["mapping"].dump();
   EXPECT_NE(warnings.find("not matched again: more than 10 pairs"), std::string::npos) << warnings;
+}
+
+// COLMAP's 30 pose inliers leave out images that see the room through one or two neighbours'
+// few triangulated points; the default (12) registers them, and where they land is checked
+// against the truth. Only the mapping reruns when the threshold changes: matching is resumed.
+TEST(Reconstruct, ImagesWithFewPoseInliersRegisterAtTheDefaultThreshold) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  DemoRoom(dir.path());
+  SparseOptions opt = DemoRoomOptions(dir.path());
+  opt.matcher = MatcherKind::kRetrieval;
+  opt.retrieval.neighbours = 2;
+  opt.retrieval.bridge_rounds = 0;
+  opt.rematch_unregistered = false;
+  opt.min_pose_inliers = 30;
+  Workspace ws(dir / "ws");
+  const std::size_t colmaps = RunSparse(opt, ws).registered;
+  ASSERT_LT(colmaps, 30u) << "the scene no longer leaves images out at 30 inliers: the test needs another";
+  const auto truth = test::TruthCenters(dir / "scene" / "truth.json");
+  auto centre_rms = [&] {
+    std::map<std::string, Eigen::Vector3d> centres;
+    for (const auto& [id, im] : ReadModel(ws.sparse_model()).images) centres[im.name] = im.ProjectionCenter();
+    return test::FitSimilarity(centres, truth).rms;
+  };
+  const double rms30 = centre_rms();
+  opt.min_pose_inliers = SparseOptions{}.min_pose_inliers;
+  const SparseSummary s = RunSparse(opt, ws);
+  EXPECT_NE(std::find(s.stages_skipped.begin(), s.stages_skipped.end(), "matching"), s.stages_skipped.end());
+  EXPECT_EQ(s.stages_run.back(), "mapping");
+  EXPECT_GE(s.registered, colmaps + 3) << "30 inliers: " << colmaps;
+  const double rms = centre_rms();
+  std::printf("pose inliers 30: %zu of 30 registered, camera centres %.1f mm RMS; 12: %zu, %.1f mm\n", colmaps,
+              1000 * rms30, s.registered, 1000 * rms);
+  EXPECT_LT(rms, 0.02) << "camera centres, metres, after a similarity (the room is 4-5 m across)";
+  opt.min_pose_inliers = 5;
+  try {
+    opt.Check();
+    ADD_FAILURE() << "5 inliers accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_NE(std::string(e.what()).find("--mapper-min-pose-inliers"), std::string::npos) << e.what();
+  }
 }
 
 // The widest gap in name order that a verified pair spans.

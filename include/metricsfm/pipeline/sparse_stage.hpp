@@ -56,6 +56,13 @@ struct SparseOptions {
   // little and results downstream with them.
   double global_ba_ratio = 0;
   std::size_t wide_global_ba_above = 100;
+  // COLMAP's Mapper.abs_pose_min_num_inliers (--mapper-min-pose-inliers): the 2D-3D inliers an image
+  // needs to be registered. COLMAP's 30 suits collections whose images each see hundreds of
+  // triangulated points; a room reaches its corners and doorways through one or two neighbours,
+  // whose few triangulated points leave such an image at 12-30 inliers. Its inlier ratio (25 %)
+  // still guards against a chance pose (docs/benchmarks.md: a flat's 200 photos 153 -> 192 in one
+  // model, its 100-image walk 95 -> 99, camera errors as small).
+  int min_pose_inliers = 12;
   // Images the largest model lacks (a room seen from the next only through its doorway) are
   // matched with every image they were not paired with, and the mapping is run again when any of
   // those pairs verifies; skipped when that would be more than rematch_max_pairs pairs
