@@ -113,7 +113,7 @@ struct Row {
 
 // METRICSFM_CORPUS_SET="class_correlation=0.5,min_mode_posterior=0.7,background_weight=0.3,refine=0": one
 // corpus run per setting, to walk a default and see which survive the corpus (docs/benchmarks.md).
-void ApplySettings(const char* spec, MetricOptions& mo) {
+void ApplySettings(const char* spec, MetricOptions& mo, SegmentOptions& seg) {
   ScaleOptions& so = mo.scale;
   PriorTable& priors = mo.priors;
   std::string rest = spec ? spec : "";
@@ -130,7 +130,9 @@ void ApplySettings(const char* spec, MetricOptions& mo) {
     else if (key == "min_height_ratio") so.min_height_ratio = v;
     else if (key == "use_room_priors") so.use_room_priors = v != 0;
     else if (key == "background_weight") priors.background_weight = v;
-    else if (key == "refine") mo.refine = v != 0;  // 0: the estimator's scale as it is, no Ceres refinement
+    else if (key == "refine") mo.refine = v != 0;
+    else if (key == "seg.ceiling_min_plan_span") seg.ceiling_min_plan_span = v;
+    else if (key == "seg.ceiling_max_above_share") seg.ceiling_max_above_share = v;  // 0: the estimator's scale as it is, no Ceres refinement
     else if (key.rfind("sd.", 0) == 0 || key.rfind("mean.", 0) == 0) {  // one class's spread or mean, metres
       const bool sd = key[0] == 's';
       const std::string cls = key.substr(sd ? 3 : 5);
@@ -140,6 +142,7 @@ void ApplySettings(const char* spec, MetricOptions& mo) {
     } else throw Error(ErrorKind::kUsage, "METRICSFM_CORPUS_SET: unknown setting \"" + key + "\"");
   }
   so.Check();
+  seg.Check();
 }
 
 Row ScaleOne(const PointCloud& cloud, const Reconstruction* cameras, const Similarity& to_input, const PriorTable& priors,
@@ -149,6 +152,9 @@ Row ScaleOne(const PointCloud& cloud, const Reconstruction* cameras, const Simil
   ao.threads = 2;
   SegmentOptions so;
   so.threads = 2;
+  MetricOptions mo;
+  mo.priors = priors;
+  ApplySettings(std::getenv("METRICSFM_CORPUS_SET"), mo, so);
   const double truth = 1 / to_input.scale;
   try {
     const AlignedScene aligned = AlignAndSegment(cloud, cameras, ao, so, name);
@@ -162,9 +168,6 @@ Row ScaleOne(const PointCloud& cloud, const Reconstruction* cameras, const Simil
     ScaleInputs in;
     in.scene = &aligned;
     in.model = cameras;
-    MetricOptions mo;
-    mo.priors = priors;
-    ApplySettings(std::getenv("METRICSFM_CORPUS_SET"), mo);
     mo.scale.accept_best = true;
     const MetricResult m = ComputeMetric(in, mo);
     r.status = m.status;

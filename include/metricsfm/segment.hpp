@@ -59,6 +59,8 @@ struct SegmentOptions {
   // Furniture always has the walls rising above it.
   double ceiling_min_sparse_area_ratio = 0.02;
   double ceiling_max_above_share = 0.005;
+  // Such a layer also spans at least this share of the largest horizontal segment's length in plan.
+  double ceiling_min_plan_span = 0.15;
 
   void Check() const;               // kUsage naming the option
   OptionList ToList() const;        // what changes the output (not threads)

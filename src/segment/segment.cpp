@@ -232,7 +232,7 @@ int SparseCeiling(const PointCloud& aligned, const SegmentOptions& options, doub
         lo = lo.cwiseMin(t.centroid.head<2>() - r);
         hi = hi.cwiseMax(t.centroid.head<2>() + r);
       }
-    if ((hi - lo).maxCoeff() < 0.3 * max_extent || layer_area < options.ceiling_min_sparse_area_ratio * max_area) continue;
+    if ((hi - lo).maxCoeff() < options.ceiling_min_plan_span * max_extent || layer_area < options.ceiling_min_sparse_area_ratio * max_area) continue;
     if (share_above(s.height + tol) <= options.ceiling_max_above_share) best = s.id;
   }
   return best;

@@ -14,6 +14,7 @@ void SegmentOptions::Check() const {
   CheckRange("SegmentOptions.ceiling_min_area_ratio", ceiling_min_area_ratio, 0.0, 1.0);
   CheckRange("SegmentOptions.ceiling_min_sparse_area_ratio", ceiling_min_sparse_area_ratio, 0.0, 1.0);
   CheckRange("SegmentOptions.ceiling_max_above_share", ceiling_max_above_share, 0.0, 1.0);
+  CheckRange("SegmentOptions.ceiling_min_plan_span", ceiling_min_plan_span, 0.0, 1.0);
 }
 
 OptionList SegmentOptions::ToList() const {
@@ -23,6 +24,7 @@ OptionList SegmentOptions::ToList() const {
   l.Add("horizontal_deg", horizontal_deg).Add("min_ceiling_height", min_ceiling_height);
   l.Add("ceiling_min_area_ratio", ceiling_min_area_ratio);
   l.Add("ceiling_min_sparse_area_ratio", ceiling_min_sparse_area_ratio).Add("ceiling_max_above_share", ceiling_max_above_share);
+  l.Add("ceiling_min_plan_span", ceiling_min_plan_span);
   return l;
 }
 

@@ -81,6 +81,11 @@ TEST_F(SegmentTest, ASparselyCapturedCeilingIsStillTheCeiling) {
     EXPECT_FALSE(SegmentPlanes(WithPartialCeiling(room, 0.2), old_rule).ceiling_height.has_value());
     const Segmentation none = SegmentPlanes(WithPartialCeiling(room, 0.0), SegmentOptions{});
     EXPECT_FALSE(none.ceiling_height.has_value()) << *none.ceiling_height;
+    // A corner of it, a fifth of each side (4 % of the area), is still the ceiling (a plan span of
+    // 0.3 of the floor's misses it in seed 5's room).
+    const Segmentation corner = SegmentPlanes(WithPartialCeiling(room, 0.04), SegmentOptions{});
+    ASSERT_TRUE(corner.ceiling_height.has_value());
+    EXPECT_NEAR(*corner.ceiling_height, room.scene.ceiling, 0.01);
   }
 }
 
