@@ -77,8 +77,10 @@ double UpSignEvidence(const geometry::PlaneAnalysis& a, const std::vector<PlaneI
 // best frame's (up to) three axes, up is the one with the most (completed) parallel area per
 // squared extent of the cloud along it (rooms are lower than they are wide, and floor, ceiling
 // and furniture tops add up to more area than a pair of walls), weighted by how lopsided the
-// furniture is along it (furniture stands on the floor; it lines both walls of a pair).
-// `ambiguity` gets the second-best score over the best.
+// furniture is along it (furniture stands on the floor; it lines both walls of a pair) and by how
+// many of the objects off the box's faces stand on one of its ends (OneEndContact: every piece of
+// furniture reaches the floor, only those against a wall reach that wall). `ambiguity` gets the
+// second-best score over the best.
 Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const geometry::PlaneAnalysis& a, double* ambiguity) {
   const double c = std::cos(10 * kDeg), s = std::sin(10 * kDeg);
   auto support = [&](const Eigen::Vector3d& u) {
@@ -129,10 +131,12 @@ Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const geometry
   };
   double best_score = -1, second = 0;
   Eigen::Vector3d up = axis0;
-  for (const auto& ax : axes) {
+  const std::vector<double> standing = OneEndContact(a, axes);
+  for (std::size_t j = 0; j < axes.size(); ++j) {
+    const Eigen::Vector3d& ax = axes[j];
     double par = 0;
     const double e = extent_and_area(ax, par);
-    const double score = par / (e * e) * (0.25 + std::abs(UpSignEvidence(a, planes, ax)));
+    const double score = par / (e * e) * (0.25 + std::abs(UpSignEvidence(a, planes, ax))) * (0.25 + standing[j]);
     if (score > best_score) {
       second = std::max(second, best_score);
       best_score = score, up = ax;
