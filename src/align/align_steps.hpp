@@ -35,13 +35,13 @@ Eigen::Vector3d RefineUp(const std::vector<PlaneInfo>& planes, Eigen::Vector3d u
 // Sign of up without cameras: a margin in [-1, 1]; positive means `u` points up.
 double UpSignEvidence(const geometry::PlaneAnalysis& a, const std::vector<PlaneInfo>& planes, const Eigen::Vector3d& u);
 
-// Without cameras: the axis of the dominant Manhattan frame that is most likely up; `ambiguity`
-// gets the second-best score over the best.
 // For each axis: of the objects off the box's six faces (connected voxels), the share by voxels
 // that reaches one end of the axis and not the other, the two ends' shares subtracted (1: every
 // object stands on one end, as furniture on the floor).
 std::vector<double> OneEndContact(const geometry::PlaneAnalysis& a, const std::vector<Eigen::Vector3d>& axes);
 
+// Without cameras: the axis of the dominant Manhattan frame that is most likely up; `ambiguity`
+// gets the second-best score over the best.
 Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const geometry::PlaneAnalysis& a, double* ambiguity);
 
 // The floor along up `u`: floor_offset, floor_share, floor_found and the camera heights of `al`,
