@@ -130,9 +130,9 @@ void ApplySettings(const char* spec, MetricOptions& mo, SegmentOptions& seg) {
     else if (key == "min_height_ratio") so.min_height_ratio = v;
     else if (key == "use_room_priors") so.use_room_priors = v != 0;
     else if (key == "background_weight") priors.background_weight = v;
-    else if (key == "refine") mo.refine = v != 0;
+    else if (key == "refine") mo.refine = v != 0;  // 0: the estimator's scale as it is, no Ceres refinement
     else if (key == "seg.ceiling_min_plan_span") seg.ceiling_min_plan_span = v;
-    else if (key == "seg.ceiling_max_above_share") seg.ceiling_max_above_share = v;  // 0: the estimator's scale as it is, no Ceres refinement
+    else if (key == "seg.ceiling_max_above_share") seg.ceiling_max_above_share = v;
     else if (key.rfind("sd.", 0) == 0 || key.rfind("mean.", 0) == 0) {  // one class's spread or mean, metres
       const bool sd = key[0] == 's';
       const std::string cls = key.substr(sd ? 3 : 5);

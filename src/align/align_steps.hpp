@@ -35,6 +35,13 @@ Eigen::Vector3d RefineUp(const std::vector<PlaneInfo>& planes, Eigen::Vector3d u
 // Sign of up without cameras: a margin in [-1, 1]; positive means `u` points up.
 double UpSignEvidence(const geometry::PlaneAnalysis& a, const std::vector<PlaneInfo>& planes, const Eigen::Vector3d& u);
 
+// The voxels' extent along an axis, from their 1st to their 99th percentile of `heights` (their
+// positions along it): the room box's two ends, a few stray voxels aside.
+struct AxisSpan {
+  double lo = 0, hi = 0;
+};
+AxisSpan VoxelSpan(std::vector<double> heights);
+
 // For each axis: of the objects off the box's six faces (connected voxels), the share by voxels
 // that reaches one end of the axis and not the other, the two ends' shares subtracted (1: every
 // object stands on one end, as furniture on the floor).

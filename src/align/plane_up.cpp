@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "align_steps.hpp"
 
@@ -44,15 +45,20 @@ Eigen::Vector3d RefineUp(const std::vector<PlaneInfo>& planes, Eigen::Vector3d u
   return v.dot(u) < 0 ? -v : v;
 }
 
+AxisSpan VoxelSpan(std::vector<double> heights) {
+  if (heights.empty()) return {};
+  std::sort(heights.begin(), heights.end());
+  const std::size_t n = heights.size();
+  return {heights[n / 100], heights[n - 1 - n / 100]};
+}
+
 // Sign of up without cameras: furniture stands on the floor, so the horizontal surfaces and the
 // bulk of the points between floor and ceiling sit in the lower part of the room. Returns a
 // margin in [-1, 1]; positive means `u` points up.
 double UpSignEvidence(const geometry::PlaneAnalysis& a, const std::vector<PlaneInfo>& planes, const Eigen::Vector3d& u) {
   std::vector<double> h(a.voxels.size());
   for (std::size_t i = 0; i < h.size(); ++i) h[i] = u.dot(a.voxels[i].cast<double>());
-  std::vector<double> sorted = h;
-  std::sort(sorted.begin(), sorted.end());
-  const double lo = sorted[sorted.size() / 100], hi = sorted[sorted.size() - 1 - sorted.size() / 100];
+  const auto [lo, hi] = VoxelSpan(h);
   const double mid = 0.5 * (lo + hi), band = 0.1 * (hi - lo);
   const double c = std::cos(10 * kDeg);
   double h_low = 0, h_high = 0;  // horizontal surfaces strictly between the extremes
@@ -118,8 +124,8 @@ Eigen::Vector3d ManhattanUp(const std::vector<PlaneInfo>& planes, const geometry
   auto extent_and_area = [&](const Eigen::Vector3d& u, double& area) {
     std::vector<double> h(a.voxels.size());
     for (std::size_t i = 0; i < h.size(); ++i) h[i] = u.dot(a.voxels[i].cast<double>());
-    std::sort(h.begin(), h.end());
-    const double lo = h[h.size() / 100], hi = h[h.size() - 1 - h.size() / 100], band = 0.1 * (hi - lo);
+    const auto [lo, hi] = VoxelSpan(std::move(h));
+    const double band = 0.1 * (hi - lo);
     double low = 0, high = 0, middle = 0;
     for (const auto& p : planes) {
       if (std::abs(p.normal.dot(u)) < c) continue;

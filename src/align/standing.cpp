@@ -42,10 +42,9 @@ std::vector<double> OneEndContact(const geometry::PlaneAnalysis& a, const std::v
   std::vector<std::vector<double>> h(k, std::vector<double>(n));
   for (std::size_t j = 0; j < k; ++j) {
     for (std::size_t i = 0; i < n; ++i) h[j][i] = axes[j].dot(a.voxels[i].cast<double>());
-    std::vector<double> s = h[j];
-    std::sort(s.begin(), s.end());
-    lo[j] = s[n / 100];
-    hi[j] = s[n - 1 - n / 100];
+    const AxisSpan span = VoxelSpan(h[j]);
+    lo[j] = span.lo;
+    hi[j] = span.hi;
   }
   const double face = 2.5 * a.voxel, reach = 4.0 * a.voxel;
   // Object voxels: off every face; joined with their 26 neighbours.

@@ -71,8 +71,8 @@ TEST_F(AlignTest, GravityAndFloorOverTwelveRotatedScaledRooms) {
     const Alignment b = EstimateAlignment(room.cloud, nullptr, AlignOptions{}, "room");
     EXPECT_EQ(b.up_source, "planes");
     grav_planes.push_back(AngleDeg(b.up_input, room.true_up));
-    // Without cameras a room whose height is close to its width was taken on its side (seed 10,
-    // until the objects standing on the floor counted).
+    // Without cameras a room whose height is close to its width can be taken on its side (seed 10
+    // is one: the objects standing on the floor decide it).
     if (grav_planes.back() > 5) ++planes_wrong;
     floor_planes.push_back(test::FloorError(room, b));
     std::printf("seed %2d scale %8.3g  gravity %.3f deg (planes only %.3f)  floor %.3f %% (%.3f %%)  conf %.2f %.2f\n",

@@ -42,6 +42,18 @@ SparseOptions DemoRoomOptions(const fs::path& dir) {
   return opt;
 }
 
+// DemoRoomOptions with two retrieval neighbours an image, no bridging pairs and one mapping: too
+// few pairs to carry the loop round the room in one model at COLMAP's 30 pose inliers.
+SparseOptions TwoNeighbourOptions(const fs::path& dir) {
+  SparseOptions opt = DemoRoomOptions(dir);
+  opt.matcher = MatcherKind::kRetrieval;
+  opt.retrieval.neighbours = 2;
+  opt.retrieval.bridge_rounds = 0;
+  opt.rematch_unregistered = false;
+  opt.min_pose_inliers = 30;
+  return opt;
+}
+
 }  // namespace
 
 TEST(Reconstruct, SparseModelOfAGeneratedRoomThenResumeAndForce) {
@@ -150,14 +162,8 @@ TEST(Reconstruct, ImagesTheFirstMappingLeftOutAreMatchedAgainAndMapped) {
   METRICSFM_REQUIRE_COLMAP();
   test::TempDir dir;
   DemoRoom(dir.path());
-  // Two neighbours an image: too few pairs to carry the loop round the room in one model at
-  // COLMAP's 30 pose inliers (at the default 12 these pairs register all 30 images at once).
-  SparseOptions opt = DemoRoomOptions(dir.path());
-  opt.matcher = MatcherKind::kRetrieval;
-  opt.retrieval.neighbours = 2;
-  opt.retrieval.bridge_rounds = 0;
-  opt.rematch_unregistered = false;
-  opt.min_pose_inliers = 30;
+  // At the default 12 pose inliers these pairs register all 30 images at once.
+  SparseOptions opt = TwoNeighbourOptions(dir.path());
   Workspace once(dir / "once");
   const std::size_t first = RunSparse(opt, once).registered;
   ASSERT_LT(first, 30u) << "the scene no longer leaves images out: the test needs another";
@@ -210,12 +216,7 @@ TEST(Reconstruct, ImagesWithFewPoseInliersRegisterAtTheDefaultThreshold) {
   METRICSFM_REQUIRE_COLMAP();
   test::TempDir dir;
   DemoRoom(dir.path());
-  SparseOptions opt = DemoRoomOptions(dir.path());
-  opt.matcher = MatcherKind::kRetrieval;
-  opt.retrieval.neighbours = 2;
-  opt.retrieval.bridge_rounds = 0;
-  opt.rematch_unregistered = false;
-  opt.min_pose_inliers = 30;
+  SparseOptions opt = TwoNeighbourOptions(dir.path());
   Workspace ws(dir / "ws");
   const std::size_t colmaps = RunSparse(opt, ws).registered;
   ASSERT_LT(colmaps, 30u) << "the scene no longer leaves images out at 30 inliers: the test needs another";
@@ -236,13 +237,8 @@ TEST(Reconstruct, ImagesWithFewPoseInliersRegisterAtTheDefaultThreshold) {
               1000 * rms30, s.registered, 1000 * rms);
   EXPECT_LT(rms, 0.02) << "camera centres, metres, after a similarity (the room is 4-5 m across)";
   opt.min_pose_inliers = 5;
-  try {
-    opt.Check();
-    ADD_FAILURE() << "5 inliers accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_NE(std::string(e.what()).find("--mapper-min-pose-inliers"), std::string::npos) << e.what();
-  }
+  const std::string error = test::ErrorMessage([&] { opt.Check(); }, ErrorKind::kUsage);
+  EXPECT_NE(error.find("--mapper-min-pose-inliers"), std::string::npos) << error;
 }
 
 // The widest gap in name order that a verified pair spans.

@@ -60,8 +60,7 @@ struct SparseOptions {
   // needs to be registered. COLMAP's 30 suits collections whose images each see hundreds of
   // triangulated points; a room reaches its corners and doorways through one or two neighbours,
   // whose few triangulated points leave such an image at 12-30 inliers. Its inlier ratio (25 %)
-  // still guards against a chance pose (docs/benchmarks.md: a flat's 200 photos 153 -> 192 in one
-  // model, its 100-image walk 95 -> 99, camera errors as small).
+  // still guards against a chance pose (the values walked in docs/benchmarks.md).
   int min_pose_inliers = 12;
   // Images the largest model lacks (a room seen from the next only through its doorway) are
   // matched with every image they were not paired with, and the mapping is run again when any of
