@@ -35,26 +35,6 @@ using namespace metricsfm;
 
 namespace {
 
-// Heights of real pieces, from measurements and references rather than from the priors table
-// (datasets/furniture_priors.json), so the judge is not the judged: the thesis (Kadamen 2015)
-// measured desk tops at 72-80 cm, on average 2.2 cm above the 74 cm reference, and chair seats
-// at 45-53 cm; dining tables 71-76 cm and dining chairs 43-48 cm (design references); office
-// chairs adjust over 40-52 cm (EN 1335-1); sofas 38-50 cm; beds from low slatted bases (45 cm)
-// to box springs (66 cm); EU worktops 87-94 cm.
-FurnitureHeights SurveyedHeights() {
-  FurnitureHeights h;
-  h.desk = {0.750, 0.022, 0.70, 0.80};
-  h.table = {0.745, 0.015, 0.71, 0.78};
-  h.chair = {0.465, 0.02, 0.42, 0.52};
-  h.office_chair = {0.48, 0.03, 0.42, 0.55};
-  h.stool = {0.47, 0.025, 0.42, 0.53};
-  h.sofa = {0.44, 0.025, 0.38, 0.50};
-  h.bed = {0.58, 0.06, 0.45, 0.70};
-  h.counter = {0.905, 0.012, 0.87, 0.94};
-  h.coffee_table = {0.42, 0.04, 0.35, 0.50};
-  return h;
-}
-
 // Laser scans rarely hold the whole ceiling: keep only a random rectangle holding `share` of it.
 PointCloud PartialCeiling(const PointCloud& scan, const SynthScene& scene, double share, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 1);
@@ -284,7 +264,7 @@ int main(int argc, char** argv) {
       cfg.room_kind = kind;
       cfg.min_width = 3.0;
       cfg.max_width = 7.0;
-      cfg.heights = SurveyedHeights();
+      cfg.heights = SurveyedFurnitureHeights();  // measured apart from the priors
       const SynthScene scene = GenerateScene(cfg);
       std::mt19937_64 rng(cfg.seed * 7919);
       std::uniform_real_distribution<double> share(0.05, 0.5);

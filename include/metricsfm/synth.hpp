@@ -63,6 +63,15 @@ struct FurnitureHeights {
   void CollapseToMeans();
 };
 
+// Heights of real pieces from measurements and references rather than from the scale stage's
+// priors table (datasets/furniture_priors.json), so that a corpus judging the scale stage does not
+// draw from what it judges: the thesis (Kadamen 2015) measured desk tops at 72-80 cm, on average
+// 2.2 cm above the 74 cm reference, and chair seats at 45-53 cm; dining tables 71-76 cm and dining
+// chairs 43-48 cm (design references); office chairs adjust over 40-52 cm (EN 1335-1); sofas
+// 38-50 cm; beds from low slatted bases (45 cm) to box springs (66 cm); EU worktops 87-94 cm.
+// Classes no survey covers keep FurnitureHeights' values. `synth --heights surveyed`.
+FurnitureHeights SurveyedFurnitureHeights();
+
 enum class CapturePath { kWalk, kCollection, kVideo };
 
 // What the room is furnished as. kMixed: a desk or a dining set, then groups by floor area (the

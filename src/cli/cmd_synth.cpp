@@ -10,7 +10,7 @@ namespace metricsfm::cli {
 void AddSynth(CLI::App& app, GlobalOptions& g) {
   auto* cmd = app.add_subcommand("synth", "Generate a synthetic furnished room with exact ground truth (docs/synth.md)");
   struct Options {
-    std::string out, preset = "default", path, room_kind, room_shape;
+    std::string out, preset = "default", path, room_kind, room_shape, heights;
     std::uint64_t seed = 1;
     int images = 0, width = 0, height = 0, blur = 0, supersample = 0, jpeg = -1, rooms = -1;
     double fov = 0, k1 = 0, noise = -1, spacing = 0, room_min = 0, room_max = 0;
@@ -37,6 +37,10 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
                   "Furnishing: mixed, office, meeting, kitchen_diner, living, bedroom, sparse, cluttered, nonstandard");
   cmd->add_option("--room-shape", o->room_shape, "Floor shape: rectangle, l (a full-height block in one corner) or chamfer (a corner cut off by a wall across it)");
   cmd->add_option("--rooms", o->rooms, "1: one room; 2-4: a flat of that many rooms; 0: a flat of 2-4 rooms from the seed")->check(CLI::Range(0, 4));
+  cmd->add_option("--heights", o->heights,
+                  "Furniture heights drawn from: generator (the generator's own table, the default) or surveyed "
+                  "(measured pieces, apart from the scale stage's priors: the scale corpus's)")
+      ->check(CLI::IsMember({"generator", "surveyed"}));
   cmd->add_flag("--exact-heights", o->exact, "Every furniture class exactly at its mean height");
   cmd->add_flag("--no-distractors", o->no_distractors, "No shelves, cabinets, clutter or windows");
   cmd->callback([o, images, &g] {
@@ -64,6 +68,7 @@ void AddSynth(CLI::App& app, GlobalOptions& g) {
     if (o->room_min && !o->room_max && c.min_width > c.max_width) c.max_width = c.min_width;
     if (o->room_max && !o->room_min && c.min_width > c.max_width) c.min_width = c.max_width;
     c.Check();
+    if (o->heights == "surveyed") c.heights = SurveyedFurnitureHeights();
     if (o->exact) c.heights.CollapseToMeans();
     if (o->no_distractors) c.distractors = false;
     WriteSynthDataset(c, o->out);

@@ -91,6 +91,20 @@ void FurnitureHeights::CollapseToMeans() {
     p->sd = 0;
 }
 
+FurnitureHeights SurveyedFurnitureHeights() {
+  FurnitureHeights h;
+  h.desk = {0.750, 0.022, 0.70, 0.80};
+  h.table = {0.745, 0.015, 0.71, 0.78};
+  h.chair = {0.465, 0.02, 0.42, 0.52};
+  h.office_chair = {0.48, 0.03, 0.42, 0.55};
+  h.stool = {0.47, 0.025, 0.42, 0.53};
+  h.sofa = {0.44, 0.025, 0.38, 0.50};
+  h.bed = {0.58, 0.06, 0.45, 0.70};
+  h.counter = {0.905, 0.012, 0.87, 0.94};
+  h.coffee_table = {0.42, 0.04, 0.35, 0.50};
+  return h;
+}
+
 void SynthConfig::Check() const {
   CheckRange("--room-min", min_width, 2.0, 30.0);
   CheckRange("--room-max", max_width, 2.0, 30.0);

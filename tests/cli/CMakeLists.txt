@@ -1,4 +1,4 @@
-metricsfm_add_test(test_cli SOURCES test_cli.cpp DEPS nlohmann_json::nlohmann_json)
+metricsfm_add_test(test_cli SOURCES test_cli.cpp DEPS metricsfm_synth nlohmann_json::nlohmann_json)
 add_dependencies(test_cli metricsfm)
 
 # README's usage lines. Most of them read one reconstructed demo room: a ctest fixture builds it

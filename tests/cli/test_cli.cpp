@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "metricsfm/error.hpp"
+#include "metricsfm/synth.hpp"
 #include "metricsfm/io.hpp"
 #include "metricsfm/pipeline/colmap_runner.hpp"
 #include "support/box_room.hpp"
@@ -50,6 +51,36 @@ TEST(Cli, AlignOnItsOwnWritesTheAlignedFolderOnly) {
   // A missing input is bad input (exit code 3), as for scale.
   EXPECT_EQ(RunCli({"align", "--cloud", (dir / "missing.ply").string(), "--workspace", ws}).rc,
             ExitCode(ErrorKind::kBadInput));
+}
+
+// `synth --heights surveyed` draws the furniture from measured pieces (the scale corpus's table),
+// `--heights generator` (the default) from the generator's own.
+TEST(Cli, SynthHeightsSurveyedDrawsFromTheSurveyedTable) {
+  test::TempDir dir;
+  for (const std::string heights : {"generator", "surveyed"}) {
+    const std::string out = (dir / heights).string();
+    const auto r = RunCli({"synth", "--out", out, "--seed", "4", "--room-kind", "office", "--images", "1", "--width",
+                           "64", "--height", "48", "--scan-spacing", "0.2", "--heights", heights, "--quiet"});
+    ASSERT_EQ(r.rc, 0) << r.out;
+    SynthConfig cfg;
+    cfg.seed = 4;
+    cfg.room_kind = RoomKind::kOffice;
+    cfg.num_images = 1;
+    if (heights == "surveyed") cfg.heights = SurveyedFurnitureHeights();
+    const auto expected = GenerateScene(cfg).objects;
+    const auto written = nlohmann::json::parse(std::ifstream(dir / heights / "truth.json"))["objects"];
+    ASSERT_EQ(written.size(), expected.size()) << heights;
+    int desks = 0;
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      if (expected[i].cls == FurnitureClass::kDesk) {
+        ++desks;
+        EXPECT_DOUBLE_EQ(written[i]["top_height"].get<double>(), expected[i].top_height) << heights;
+      }
+    EXPECT_GE(desks, 2);
+  }
+  const auto bad = RunCli({"synth", "--out", (dir / "bad").string(), "--heights", "tables"});
+  EXPECT_EQ(bad.rc, ExitCode(ErrorKind::kUsage));
+  EXPECT_NE(bad.out.find("--heights"), std::string::npos) << bad.out;
 }
 
 TEST(Cli, UsageErrorsExitWith2) {

@@ -271,6 +271,31 @@ TEST(Synth, ExactHeightsPutEveryClassAtItsMean) {
   }
 }
 
+// The scale corpus draws from measured pieces, not the generator's table: desks average 75 cm
+// (the thesis's rooms, 2.2 cm above the 74 cm reference) and reach 80 cm, where the generator's
+// own desks stop at 78 cm.
+TEST(Synth, SurveyedHeightsDrawDesksAsMeasuredNotAsTheGeneratorsTable) {
+  SynthConfig cfg = SynthPreset("default");
+  cfg.room_kind = RoomKind::kOffice;
+  cfg.heights = SurveyedFurnitureHeights();
+  double sum = 0, highest = 0;
+  int desks = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    cfg.seed = seed;
+    for (const auto& o : GenerateScene(cfg).objects)
+      if (o.cls == FurnitureClass::kDesk) {
+        EXPECT_GE(o.top_height, 0.70);
+        EXPECT_LE(o.top_height, 0.80);
+        sum += o.top_height;
+        highest = std::max(highest, o.top_height);
+        ++desks;
+      }
+  }
+  ASSERT_GE(desks, 80);
+  EXPECT_NEAR(sum / desks, 0.750, 0.004);
+  EXPECT_GT(highest, FurnitureHeights().desk.hi);
+}
+
 TEST(Synth, TruthJsonAgreesWithTheScene) {
   test::TempDir dir;
   const SynthConfig cfg = Tiny(5);
