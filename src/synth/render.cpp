@@ -83,17 +83,17 @@ RenderedImage RenderView(const SynthScene& scene, const SynthConfig& cfg, std::s
 
   const int threads = EffectiveThreads(cfg.threads);
   auto render_rows = [&](int worker) {
+    std::vector<Vector3d> rays(static_cast<std::size_t>(ss) * ss);  // a pixel's camera rays, for every sub-frame
     for (int y = worker; y < H; y += threads) {
       for (int x = 0; x < W; ++x) {
+        for (int j = 0; j < ss; ++j)
+          for (int i = 0; i < ss; ++i)  // COLMAP's pixel convention: pixel (x, y) covers [x, x + 1) x [y, y + 1).
+            rays[static_cast<std::size_t>(j * ss + i)] =
+                scene.camera.Unproject(Eigen::Vector2d(x + (i + 0.5) / ss, y + (j + 0.5) / ss));
         Vector3d sum = Vector3d::Zero();
         for (int b = 0; b < blur; ++b)
-          for (int j = 0; j < ss; ++j)
-            for (int i = 0; i < ss; ++i) {
-              // COLMAP's pixel convention: pixel (x, y) covers [x, x + 1) x [y, y + 1).
-              const Eigen::Vector2d px(x + (i + 0.5) / ss, y + (j + 0.5) / ss);
-              const Vector3d ray = Rs[static_cast<std::size_t>(b)] * scene.camera.Unproject(px);
-              sum += Shade(tracer, scene, lights, Cs[static_cast<std::size_t>(b)], ray);
-            }
+          for (const Vector3d& camera_ray : rays)
+            sum += Shade(tracer, scene, lights, Cs[static_cast<std::size_t>(b)], Rs[static_cast<std::size_t>(b)] * camera_ray);
         const Vector3d linear = sum / (ss * ss * blur) * gain;
         for (int c = 0; c < 3; ++c) {
           const double srgb = std::pow(std::clamp(linear[c], 0.0, 1.0), 1.0 / 2.2) * 255.0 +

@@ -14,9 +14,13 @@ Tracer::Tracer(const SynthScene& scene) : scene_(scene) {
   const std::size_t n = scene.boxes.size();
   box_lo_.resize(n);
   box_hi_.resize(n);
+  box_cos_.resize(n);
+  box_sin_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Box& b = scene.boxes[i];
-    const double c = std::abs(std::cos(b.yaw)), s = std::abs(std::sin(b.yaw));
+    box_cos_[i] = std::cos(b.yaw);
+    box_sin_[i] = std::sin(b.yaw);
+    const double c = std::abs(box_cos_[i]), s = std::abs(box_sin_[i]);
     const Vector3d ext(b.half.x() * c + b.half.y() * s, b.half.x() * s + b.half.y() * c, b.half.z());
     box_lo_[i] = b.center - ext;
     box_hi_[i] = b.center + ext;
@@ -101,7 +105,7 @@ bool Tracer::HitRoom(const Vector3d& o, const Vector3d& d, Hit& hit) const {
 
 bool Tracer::HitBox(int index, const Vector3d& o, const Vector3d& d, double t_max, Hit& hit) const {
   const Box& b = scene_.boxes[static_cast<std::size_t>(index)];
-  const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+  const double c = box_cos_[static_cast<std::size_t>(index)], s = box_sin_[static_cast<std::size_t>(index)];
   // Into the box frame (rotate by -yaw about z).
   const Vector3d q = o - b.center;
   const Vector3d lo(c * q.x() + s * q.y(), -s * q.x() + c * q.y(), q.z());
@@ -204,7 +208,7 @@ bool Tracer::InsideSolid(const Vector3d& p, int skip, double eps) const {
     if (static_cast<int>(i) == skip) continue;
     if ((p.array() < box_lo_[i].array() - eps).any() || (p.array() > box_hi_[i].array() + eps).any()) continue;
     const Box& b = scene_.boxes[i];
-    const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+    const double c = box_cos_[i], s = box_sin_[i];
     const Vector3d q = p - b.center;
     const Vector3d l(c * q.x() + s * q.y(), -s * q.x() + c * q.y(), q.z());
     if (std::abs(l.z()) > b.half.z() + eps) continue;

@@ -39,6 +39,7 @@ class Tracer {
   std::vector<Node> nodes_;
   std::vector<int> order_;
   std::vector<Eigen::Vector3d> box_lo_, box_hi_;  // world-aligned bounds of each box
+  std::vector<double> box_cos_, box_sin_;         // of each box's yaw: a video's frames cast billions of rays
 };
 
 }  // namespace metricsfm::synth
