@@ -72,7 +72,7 @@ struct VideoOptions {
   double min_motion = 0.03;     // median feature displacement, as a fraction of the image width
   double min_tracked = 0.5;     // fraction of features still tracked below which a keyframe is due
   int sharpness_window = 5;     // frames considered after each trigger
-  int max_frames = 400;         // cap on keyframes (evenly thinned beyond)
+  int max_frames = 1000;        // cap on keyframes (evenly thinned beyond): a 10-minute walk at 0.36 m
   int jpeg_quality = 95;
 
   void Check() const;  // kUsage naming the option
