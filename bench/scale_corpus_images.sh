@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# The scale corpus from photos (issue #15): the rooms of bench/scale_corpus.sh (same kinds, seeds,
+# sizes and surveyed heights, so the same geometry and the same walk), rendered as 40 photos of
+# 800 x 600 and taken through the whole pipeline (`metricsfm run --accept-best`), the scale scored
+# against the generator's camera poses (`metricsfm evaluate --reference-poses truth.json`). Each
+# room's line sits beside the corpus's own rows for it (its scan with the true cameras, and the
+# plain oracle), then one summary line as the corpus's. About 2-3 minutes a room on 2 cores.
+# Usage: bench/scale_corpus_images.sh [BUILD_DIR] [ROOMS_PER_KIND] [FIRST_SEED] [OUT]
+set -euo pipefail
+build=${1:-build}
+per_kind=${2:-2}
+first=${3:-1}
+out=${4:-bench/out/scale_corpus_images}
+bin="$build/metricsfm"
+corpus="$build/bench/bench_scale_corpus"
+for b in "$bin" "$corpus"; do
+  [ -x "$b" ] || { echo "$b not built (cmake --build $build)" >&2; exit 6; }
+done
+mkdir -p "$out"
+# The corpus's rows for the same rooms: the oracle and the scan with its cameras.
+"$corpus" "$per_kind" "$first" 0.03 > "$out/corpus.txt"
+kinds=(office meeting kitchen_diner living bedroom sparse cluttered nonstandard)
+: > "$out/rows.txt"
+for k in "${!kinds[@]}"; do
+  kind=${kinds[$k]}
+  for ((n = first; n < first + per_kind; ++n)); do
+    seed=$(( (k + 1) * 1000 + n ))
+    room="$out/${kind}_$seed"
+    [ -f "$room/truth.json" ] || "$bin" synth --out "$room" --seed "$seed" --room-kind "$kind" --room-min 3 --room-max 7 \
+      --heights surveyed -q > /dev/null
+    start=$(date +%s)
+    rc=0
+    [ -f "$room/ws/metric/transform.json" ] ||
+      "$bin" run --images "$room/images" --workspace "$room/ws" --accept-best -q > "$room/run.log" 2>&1 || rc=$?
+    "$bin" evaluate --model "$room/ws/metric" --reference-poses "$room/truth.json" --out "$room/eval" -q \
+      > "$room/eval.log" 2>&1 || true
+    seconds=$(( $(date +%s) - start ))
+    line=$(grep -E "^$kind +$seed +scan\+cameras" "$out/corpus.txt" || true)
+    python3 - "$room" "$kind" "$seed" "$rc" "$seconds" "$line" >> "$out/rows.txt" <<'EOF'
+import json, os, re, sys
+room, kind, seed, rc, seconds, line = sys.argv[1:]
+status, err, post, cover = "refused", 0.0, 0.0, ""
+try:
+    t = json.load(open(os.path.join(room, "ws", "metric", "transform.json")))
+    status = t.get("status", "refused")
+    if status == "undetermined":
+        status = "refused"
+    if status != "refused":
+        e = json.load(open(os.path.join(room, "eval", "eval.json")))["scale_error_pct"]
+        truth = t["scale"] / (1 + e / 100)
+        lo, hi = t["scale_interval95"]
+        err, post = e, t.get("posterior", 1.0)
+        cover = "in " if lo <= truth <= hi else "OUT"
+        miss = 0 if cover == "in " else min(abs(lo / truth - 1), abs(hi / truth - 1)) * 100
+        cover += " miss %.2f" % miss if miss else ""
+except Exception as ex:
+    status = "failed(%s)" % type(ex).__name__
+m = re.search(r"(ok|ambiguous|refused)\s+err\s+([+-][0-9.]+) %.*oracle\s+([+-][0-9.]+) % (decides|cannot decide)", line)
+scan = "%s %s %%" % (m.group(1), m.group(2)) if m else "?"
+oracle = "%s %% %s" % (m.group(3), m.group(4)) if m else "?"
+print("%-13s %-5s images %-9s err %+7.2f %%  p %.2f  %-14s | scan+cameras %-18s | oracle %s | run rc %s %s s" %
+      (kind, seed, status, err, post, cover, scan, oracle, rc, seconds))
+EOF
+    tail -1 "$out/rows.txt"
+  done
+done
+python3 - "$out/rows.txt" <<'EOF'
+import re, statistics, sys
+rows = [l for l in open(sys.argv[1]) if " images " in l]
+dec = [l for l in rows if "decides" in l]
+ok = [l for l in rows if " images ok " in l]
+okdec = [l for l in dec if " images ok " in l]
+err = sorted(abs(float(re.search(r"err +([+-][0-9.]+)", l).group(1))) for l in okdec)
+def q(v, p):
+    if not v: return float("nan")
+    x = p * (len(v) - 1); i = int(x)
+    return v[i] + (x - i) * (v[i + 1] - v[i]) if i + 1 < len(v) else v[-1]
+wrong = sum(abs(float(re.search(r"err +([+-][0-9.]+)", l).group(1))) > 5 for l in ok)
+cover = sum(" in " in l for l in ok)
+far = sum(1 for l in ok if re.search(r"miss ([0-9.]+)", l) and float(re.search(r"miss ([0-9.]+)", l).group(1)) > 2)
+ns = [l for l in rows if l.startswith("nonstandard")]
+print("images       rooms %d | oracle decides %d, answered %d (%.0f %%) | median |err| %.2f %% p90 %.2f %% | "
+      "wrong (>5 %%) %d of %d rooms | 95 %% cover %d of %d answered | intervals missing by > 2 %%: %d | "
+      "nonstandard refused %d of %d" % (len(rows), len(dec), len(okdec), 100.0 * len(okdec) / max(1, len(dec)),
+      q(err, 0.5), q(err, 0.9), wrong, len(rows), cover, len(ok), far,
+      sum(" images ok " not in l for l in ns), len(ns)))
+EOF
