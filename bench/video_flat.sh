@@ -38,14 +38,13 @@ def load(p):
     except Exception: return {}
 rep, ev, models = load(os.path.join(ws, "report.json")), load(os.path.join(out, "eval", "eval.json")), load(os.path.join(ws, "sparse_models.json"))
 st = rep.get("stages", {})
-regs = [len(m.get("images", [])) for m in models.get("models", [])] if isinstance(models.get("models"), list) else []
 frames_dir = os.path.join(ws, "frames")
 keyframes = len(os.listdir(frames_dir)) if os.path.isdir(frames_dir) else 0
 rms = ev.get("pose_rms_m") or float("nan")
 peak = max([s.get("peak_memory_mb", 0) for s in st.values() if isinstance(s, dict)] or [0])
 print("video %.0f s, %d frames, walk %.1f m | keyframes %d | registered %s | models %d | centres RMS %.3f m (%.3f %% of the walk) | "
       "scale error %+.2f %% (status %s) | run %.0f s rc %s | peak %.0f MB (process %.0f MB)" % (
-      frames[-1]["timestamp"], len(frames), path, keyframes, st.get("mapping", {}).get("registered", "?"), len(regs),
+      frames[-1]["timestamp"], len(frames), path, keyframes, st.get("mapping", {}).get("registered", "?"), len(models.get("models", [])),
       rms, 100 * rms / path, ev.get("scale_error_pct") or float("nan"), ev.get("metric_transform", {}).get("status", "?"),
       float(t1) - float(t0), rc, peak, float(open(os.path.join(out, "run.maxrss")).read().split()[-1]) / 1024))
 print("stages: " + ", ".join("%s %.1f s" % (k, v.get("seconds", 0)) for k, v in st.items() if isinstance(v, dict)))
