@@ -58,30 +58,17 @@ except Exception as ex:
 m = re.search(r"(ok|ambiguous|refused)\s+err\s+([+-][0-9.]+) %.*oracle\s+([+-][0-9.]+) % (decides|cannot decide)", line)
 scan = "%s %s %%" % (m.group(1), m.group(2)) if m else "?"
 oracle = "%s %% %s" % (m.group(3), m.group(4)) if m else "?"
-print("%-13s %-5s images %-9s err %+7.2f %%  p %.2f  %-14s | scan+cameras %-18s | oracle %s | run rc %s %s s" %
-      (kind, seed, status, err, post, cover, scan, oracle, rc, seconds))
+registered = "?"
+try:  # the largest model's images of all the photos
+    models = json.load(open(os.path.join(room, "ws", "sparse_models.json")))
+    sizes = [len(m["images"]) for m in models["models"]]
+    registered = "%d/%d in %d" % (sizes[0], sum(sizes) + len(models["unregistered"]), len(sizes))
+except Exception:
+    pass
+print("%-13s %-5s images %-9s err %+7.2f %%  p %.2f  %-14s | scan+cameras %-18s | oracle %s | run rc %s %s s | registered %s models" %
+      (kind, seed, status, err, post, cover, scan, oracle, rc, seconds, registered))
 EOF
     tail -1 "$out/rows.txt"
   done
 done
-python3 - "$out/rows.txt" <<'EOF'
-import re, statistics, sys
-rows = [l for l in open(sys.argv[1]) if " images " in l]
-dec = [l for l in rows if "decides" in l]
-ok = [l for l in rows if " images ok " in l]
-okdec = [l for l in dec if " images ok " in l]
-err = sorted(abs(float(re.search(r"err +([+-][0-9.]+)", l).group(1))) for l in okdec)
-def q(v, p):
-    if not v: return float("nan")
-    x = p * (len(v) - 1); i = int(x)
-    return v[i] + (x - i) * (v[i + 1] - v[i]) if i + 1 < len(v) else v[-1]
-wrong = sum(abs(float(re.search(r"err +([+-][0-9.]+)", l).group(1))) > 5 for l in ok)
-cover = sum(" in " in l for l in ok)
-far = sum(1 for l in ok if re.search(r"miss ([0-9.]+)", l) and float(re.search(r"miss ([0-9.]+)", l).group(1)) > 2)
-ns = [l for l in rows if l.startswith("nonstandard")]
-print("images       rooms %d | oracle decides %d, answered %d (%.0f %%) | median |err| %.2f %% p90 %.2f %% | "
-      "wrong (>5 %%) %d of %d rooms | 95 %% cover %d of %d answered | intervals missing by > 2 %%: %d | "
-      "nonstandard refused %d of %d" % (len(rows), len(dec), len(okdec), 100.0 * len(okdec) / max(1, len(dec)),
-      q(err, 0.5), q(err, 0.9), wrong, len(rows), cover, len(ok), far,
-      sum(" images ok " not in l for l in ns), len(ns)))
-EOF
+python3 "$(dirname "$0")/scale_corpus_summary.py" "$out/rows.txt"
