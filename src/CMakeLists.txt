@@ -19,7 +19,7 @@ metricsfm_add_stage(ingest SOURCES ingest/images.cpp ingest/image_check.cpp inge
        heif)
 metricsfm_add_stage(features SOURCES features/sift.cpp
   DEPS metricsfm_io metricsfm_common opencv_core opencv_imgcodecs opencv_imgproc opencv_features2d Threads::Threads)
-metricsfm_add_stage(sfm SOURCES sfm/matching.cpp sfm/descriptor_dots.cpp sfm/vocabulary.cpp sfm/retrieval.cpp
+metricsfm_add_stage(sfm SOURCES sfm/matching.cpp sfm/descriptor_dots.cpp sfm/vocabulary.cpp sfm/retrieval.cpp sfm/model_join.cpp
   DEPS metricsfm_io metricsfm_common opencv_core opencv_calib3d Threads::Threads)
 
 metricsfm_add_stage(synth

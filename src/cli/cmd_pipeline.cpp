@@ -100,6 +100,9 @@ void AddInputFlags(CLI::App* cmd, ReconstructCommand& c) {
                 "rerun when that links them)");
   cmd->add_option("--rematch-max-pairs", o.rematch_max_pairs,
                   "Skip that second pass when it would match more pairs than this (default 20000)");
+  cmd->add_flag("--no-join-models{false}", o.join_models,
+                "Keep the mapper's models apart (default: models sharing registered images with the largest are joined "
+                "to it through those cameras and adjusted together)");
   cmd->add_option("--dense-backend", c.dense_backend, "Dense stereo: auto (COLMAP's on CUDA builds, else ours), cpu or colmap")
       ->check(CLI::IsMember({"auto", "cpu", "colmap"}))
       ->capture_default_str();

@@ -64,8 +64,6 @@ std::size_t DistinctModels(const std::vector<std::set<std::uint32_t>>& image_ids
          });
 }
 
-namespace {
-
 // Moves COLMAP's models from WS/sparse.tmp into WS/sparse/0, 1, ... largest first; the count is
 // DistinctModels'.
 std::pair<std::size_t, Reconstruction> AdoptModels(const Workspace& ws) {
@@ -98,6 +96,8 @@ std::pair<std::size_t, Reconstruction> AdoptModels(const Workspace& ws) {
   fs::remove_all(tmp);
   return {DistinctModels(ids), std::move(largest)};
 }
+
+namespace {
 
 // `colmap mapper` (or `hierarchical_mapper`) into WS/sparse.tmp; COLMAP's failure to start a
 // model is the input's fault.
@@ -385,6 +385,7 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
   // Named only when hierarchical, so that an incremental mapping keeps the fingerprint it had.
   if (kind == MapperKind::kHierarchical) options.Add("mapper", MapperKindName(kind)).Add("leaf_images", run.opt.leaf_images);
   // Named only when not the default, so that earlier mappings keep the fingerprints they had.
+  if (!run.opt.join_models) options.Add("join_models", false);
   if (!run.opt.rematch_unregistered) options.Add("rematch_unregistered", false);
   else if (run.opt.rematch_max_pairs != SparseOptions{}.rematch_max_pairs) options.Add("rematch_max_pairs", run.opt.rematch_max_pairs);
   const std::string fp = Fingerprint(fp_matching + "|mapper|" + options.Text());
@@ -400,6 +401,7 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
   RunColmapMapper(run, n, images_dir, kind);
   auto [count, model] = AdoptModels(run.ws);
   const RematchFigures rematch = count == 0 ? RematchFigures{} : RematchUnregistered(run, n, images_dir, kind, count, model);
+  const JoinFigures join = JoinModelsThroughSharedImages(run, images_dir, count, model);
   const std::string log = (run.ws.log_dir() / "mapping.log").string();
   if (count == 0 || model.images.size() < 3)
     throw Error(ErrorKind::kReconstructionFailed,
@@ -424,6 +426,9 @@ Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const fs::path
                                  {"rematch_verified_pairs", static_cast<double>(rematch.verified)},
                                  {"registered_first_mapping", static_cast<double>(rematch.registered_before)},
                                  {"second_mapping", rematch.remapped ? (rematch.kept ? 1.0 : 0.5) : 0.0},
+                                 {"joins_tried", static_cast<double>(join.tried)},
+                                 {"models_joined", static_cast<double>(join.joined)},
+                                 {"images_joined", static_cast<double>(join.joined_images)},
                                  {"points", static_cast<double>(model.points3D.size())},
                                  {"mean_reprojection_error_px", model.MeanReprojectionError()}},
                      options, warnings);

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include "metricsfm/ingest.hpp"
 #include "metricsfm/io/reconstruction.hpp"
@@ -40,5 +41,20 @@ void MatchWithColmapVocabTree(SparseRun& run, int loop_images = 0);
 std::string RunMatching(SparseRun& run, const IngestResult& in, const std::string& fp_features);
 Reconstruction RunMapping(SparseRun& run, const IngestResult& in, const std::filesystem::path& images_dir,
                           const std::string& fp_matching);
+
+// Moves COLMAP's models from WS/sparse.tmp into WS/sparse/0, 1, ... largest first: how many are
+// models of their own (DistinctModels) and the largest.
+std::pair<std::size_t, Reconstruction> AdoptModels(const Workspace& ws);
+
+// What joining models through shared images did (sparse_join.cpp), for report.json's mapping entry.
+struct JoinFigures {
+  std::size_t tried = 0;          // models whose shared images gave a similarity
+  std::size_t joined = 0;         // of those, joined to the largest
+  std::size_t joined_images = 0;  // images the largest gained
+};
+// Models in WS/sparse that share registered images with the largest (`model`, sparse/0) are
+// joined to it while any joins; WS/sparse, `count` and `model` then hold the result.
+JoinFigures JoinModelsThroughSharedImages(SparseRun& run, const std::filesystem::path& images_dir, std::size_t& count,
+                                          Reconstruction& model);
 
 }  // namespace metricsfm

@@ -209,6 +209,51 @@ TEST(Reconstruct, ImagesTheFirstMappingLeftOutAreMatchedAgainAndMapped) {
   EXPECT_NE(warnings.find("not matched again: more than 10 pairs"), std::string::npos) << warnings;
 }
 
+// A kitchen-diner of the scale corpus (seed 3002, 40 photos of 800 x 600): COLMAP maps it as two
+// models of 21 and 20 images, its second model having registered one image of the first (the walk's
+// two halves meet through few points). The join puts them in one model, where the generator put the
+// cameras, and the mapping's report says so.
+TEST(Reconstruct, ModelsSharingACameraAreJoinedIntoOne) {
+  METRICSFM_REQUIRE_COLMAP();
+  test::TempDir dir;
+  SynthConfig cfg;
+  cfg.seed = 3002;
+  cfg.room_kind = RoomKind::kKitchenDiner;
+  cfg.min_width = 3;
+  cfg.max_width = 7;
+  cfg.heights = SurveyedFurnitureHeights();
+  WriteSynthDataset(cfg, dir / "scene");
+  SparseOptions opt;
+  opt.images = dir / "scene" / "images";
+  opt.join_models = false;
+  Workspace apart(dir / "apart");
+  RunSparse(opt, apart);
+  const SparseModelsList list = ReadSparseModelsList(apart.sparse_models_list());
+  ASSERT_GE(list.models.size(), 2u) << "the room maps as one model: the test needs another";
+  std::set<std::string> first(list.models[0].begin(), list.models[0].end()), shared, names = first;
+  for (const auto& n : list.models[1]) (first.count(n) ? shared : names).insert(n);
+  ASSERT_FALSE(shared.empty()) << "the two models share no image: the test needs another";
+  ASSERT_GT(names.size(), list.models[0].size());
+
+  opt.join_models = true;
+  Workspace ws(dir / "ws");
+  const SparseSummary s = RunSparse(opt, ws);
+  const auto mapping = nlohmann::json::parse(ReadFileToString(ws.report()))["stages"]["mapping"];
+  EXPECT_EQ(mapping["models_joined"], 1.0) << mapping.dump();
+  EXPECT_EQ(mapping["models"], 1.0);
+  EXPECT_EQ(s.registered, names.size()) << "both models' images";
+  EXPECT_EQ(mapping["images_joined"].get<double>(), static_cast<double>(names.size() - list.models[0].size()));
+  EXPECT_LT(s.mean_reprojection_error, 1.0);
+  EXPECT_EQ(ReadSparseModelsList(ws.sparse_models_list()).models.size(), 1u);
+  EXPECT_FALSE(fs::exists(ws.sparse_tmp())) << "the join's scratch models are not left behind";
+  std::map<std::string, Eigen::Vector3d> centres;
+  for (const auto& [id, im] : ReadModel(ws.sparse_model()).images) centres[im.name] = im.ProjectionCenter();
+  const double rms = test::FitSimilarity(centres, test::TruthCenters(dir / "scene" / "truth.json")).rms;
+  std::printf("apart: %zu + %zu images sharing %zu; joined: %zu, camera centres %.1f mm RMS\n", list.models[0].size(),
+              list.models[1].size(), shared.size(), s.registered, 1000 * rms);
+  EXPECT_LT(rms, 0.03) << "camera centres, metres, after a similarity (the room is 3-7 m across)";
+}
+
 // COLMAP's 30 pose inliers leave out images that see the room through one or two neighbours'
 // few triangulated points; the default (12) registers them, and where they land is checked
 // against the truth. Only the mapping reruns when the threshold changes: matching is resumed.

@@ -68,6 +68,10 @@ struct SparseOptions {
   // (--no-rematch-unregistered: one mapping as it came out).
   bool rematch_unregistered = true;
   std::size_t rematch_max_pairs = 20000;
+  // Models that share registered images with the largest (COLMAP's next model may register some
+  // of the first's images) are joined to it through those cameras and adjusted together
+  // (--no-join-models: the models as the mapper left them).
+  bool join_models = true;
   // A known calibration, as COLMAP's ImageReader.camera_model / camera_params: every camera gets
   // this model (a COLMAP name, e.g. "PINHOLE") and these parameters in COLMAP's order instead of
   // SIMPLE_RADIAL from EXIF. Empty: estimated by the mapper from the EXIF or default prior.
