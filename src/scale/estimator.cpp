@@ -247,6 +247,9 @@ KindsOfHeight Kinds(const Mixture& mix, const Refined& best) {
 
 // A reading the evidence does not decide: refused with "scale undetermined: <refusal>", or, with
 // accept_best, kept with status "ambiguous" and the warning "ambiguous: <kept>".
+// A room cue further than this many sd from its median: no room of the kind has it.
+constexpr double kImplausibleRoomZ = 3.0;
+
 void RefuseOrKeepAmbiguous(ScaleEstimate& est, const ScaleOptions& opt, const std::string& refusal,
                            const std::string& kept) {
   if (!opt.accept_best)
@@ -273,12 +276,29 @@ void OneKindOfHeight(const Mixture& mix, const Refined& best, const ScaleContext
                          "): the room's height and the cameras chose its class, and the interval is the class's own "
                          "spread (" + Fmt(100 * k.max_rel_sd, 2) + " %); a second kind of furniture would narrow it");
   if (!opt.use_room_priors) return;
-  const ImplausibleCue bad = FindImplausibleCue(best.u, ctx, median_camera, 3.0);
+  const ImplausibleCue bad = FindImplausibleCue(best.u, ctx, median_camera, kImplausibleRoomZ);
   if (!bad.cue) return;
   const std::string what = "one kind of furniture height only (" + est.modes[0].meaning + "), and at its scale the " +
                            (bad.cue == &kCeilingCue ? std::string("ceiling stands ") : std::string("cameras stand ")) +
                            Fmt(bad.value_m) + " m above the floor, where no room has them";
   RefuseOrKeepAmbiguous(est, opt, what + " (was the floor found, or a wall taken for it?)", what);
+}
+
+// Whatever kinds of furniture agree on it, a reading at which the room itself stands where rooms do
+// not (its ceiling or its cameras more than kImplausibleRoomZ sd from where rooms have them) is not
+// called ok: a living room's low lounge seats (0.34-0.38 m) and one small shelf top read as standard
+// seats and a worktop agree with each other at 1.24 times the truth, and put the ceiling at 4.1 m.
+// The cues still choose nothing: the reading is refused, or written as ambiguous.
+void CheckRoomPlausible(const Refined& best, const ScaleContext& ctx, double median_camera, const ScaleOptions& opt,
+                        ScaleEstimate& est) {
+  if (!opt.use_room_priors) return;
+  const ImplausibleCue bad = FindImplausibleCue(best.u, ctx, median_camera, kImplausibleRoomZ);
+  if (!bad.cue) return;
+  const std::string what = "the best reading (" + est.modes[0].meaning + ") puts the " +
+                           (bad.cue == &kCeilingCue ? std::string("ceiling ") : std::string("cameras ")) + Fmt(bad.value_m) +
+                           " m above the floor, where rooms do not have " +
+                           (bad.cue == &kCeilingCue ? "it (2.0-3.6 m)" : "them (1.1-1.9 m)");
+  RefuseOrKeepAmbiguous(est, opt, what + "; is the furniture of a standard kind?", what);
 }
 
 // An interval wider than +/- 1.96 max_rel_sigma is no measurement: seats alone (5.4 % spread) or
@@ -374,6 +394,7 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
     est.warnings.push_back(CheckCamerasAboveFloor(ctx, opt, median_camera, est.scale, est.modes[0].explanation));
   est.rel_sigma = best.rel_sigma;
   OneKindOfHeight(mix, best, ctx, median_camera, opt, est);
+  if (est.status != "ambiguous") CheckRoomPlausible(best, ctx, median_camera, opt, est);
   CheckPrecise(est, opt);
   est.lo95 = std::exp(best.u - kZ95 * est.rel_sigma);
   est.hi95 = std::exp(best.u + kZ95 * est.rel_sigma);

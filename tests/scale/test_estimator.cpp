@@ -169,6 +169,37 @@ TEST(Estimator, OneKindOfHeightTheRoomContradictsIsRefused) {
   EXPECT_EQ(EstimateScale(segs, ctx, priors, best).status, "ambiguous");
 }
 
+// Seats, tables and a counter agree on one scale; a room whose ceiling or cameras that scale puts
+// where rooms do not have them (4.3 m up, cameras at 2.4 m) is not called ok however well the
+// furniture agrees, and the cues do not move the scale: refused, or ambiguous at the same scale.
+TEST(Estimator, AnyReadingTheRoomContradictsIsNotOk) {
+  const PriorTable priors = BundledPriors();
+  const std::vector<PlaneSegment> segs = Room(1.0);
+  ScaleContext ctx;
+  ctx.ceiling_height = 2.6;
+  const ScaleEstimate fine = EstimateScale(segs, ctx, priors);
+  EXPECT_EQ(fine.status, "ok");
+  EXPECT_NEAR(fine.scale, 1.0, 0.01);
+
+  ctx.ceiling_height = 4.3;
+  const std::string msg = ErrorMessage([&] { EstimateScale(segs, ctx, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("puts the ceiling 4.3 m above the floor, where rooms do not have it (2.0-3.6 m)"), std::string::npos)
+      << msg;
+  ScaleOptions best;
+  best.accept_best = true;
+  const ScaleEstimate kept = EstimateScale(segs, ctx, priors, best);
+  EXPECT_EQ(kept.status, "ambiguous");
+  EXPECT_NEAR(kept.scale, fine.scale, 0.02 * fine.scale) << "the cue refuses the reading, it does not choose another";
+
+  ctx.ceiling_height = 2.6;
+  ctx.camera_heights.assign(12, 2.4);
+  const std::string cams = ErrorMessage([&] { EstimateScale(segs, ctx, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(cams.find("puts the cameras 2.4 m above the floor, where rooms do not have them (1.1-1.9 m)"),
+            std::string::npos) << cams;
+  ctx.camera_heights.assign(12, 1.5);
+  EXPECT_EQ(EstimateScale(segs, ctx, priors).status, "ok");
+}
+
 TEST(Estimator, AFloorSeenInPartsNeedsTheCamerasToConfirmIt) {
   const PriorTable priors = BundledPriors();
   const double f = 3.0;  // model units per metre
