@@ -4,7 +4,10 @@
 # 800 x 600 and taken through the whole pipeline (`metricsfm run --accept-best`), the scale scored
 # against the generator's camera poses (`metricsfm evaluate --reference-poses truth.json`). Each
 # room's line sits beside the corpus's own rows for it (its scan with the true cameras, and the
-# plain oracle), then one summary line as the corpus's. About 2-3 minutes a room on 2 cores.
+# plain oracle), with the largest model's share of the photos and its camera centres' RMS against
+# the generator's after a similarity (a wrong sparse model shows there, whatever the scale says),
+# then the summary and calibration (bench/scale_corpus_summary.py, which also takes several runs'
+# rows.txt together). About 2-3 minutes a room on 2 cores.
 # Usage: bench/scale_corpus_images.sh [BUILD_DIR] [ROOMS_PER_KIND] [FIRST_SEED] [OUT]
 set -euo pipefail
 build=${1:-build}
@@ -34,6 +37,9 @@ for k in "${!kinds[@]}"; do
       "$bin" run --images "$room/images" --workspace "$room/ws" --accept-best -q > "$room/run.log" 2>&1 || rc=$?
     "$bin" evaluate --model "$room/ws/metric" --reference-poses "$room/truth.json" --out "$room/eval" -q \
       > "$room/eval.log" 2>&1 || true
+    # The sparse model's cameras against the generator's (also for a refused scale).
+    "$bin" evaluate --model "$room/ws/sparse/0" --reference-poses "$room/truth.json" --out "$room/eval_sparse" -q \
+      > /dev/null 2>&1 || true
     seconds=$(( $(date +%s) - start ))
     line=$(grep -E "^$kind +$seed +scan\+cameras" "$out/corpus.txt" || true)
     python3 - "$room" "$kind" "$seed" "$rc" "$seconds" "$line" >> "$out/rows.txt" <<'EOF'
@@ -58,6 +64,11 @@ except Exception as ex:
 m = re.search(r"(ok|ambiguous|refused)\s+err\s+([+-][0-9.]+) %.*oracle\s+([+-][0-9.]+) % (decides|cannot decide)", line)
 scan = "%s %s %%" % (m.group(1), m.group(2)) if m else "?"
 oracle = "%s %% %s" % (m.group(3), m.group(4)) if m else "?"
+centres = "?"
+try:  # the cameras against the generator's, after a similarity: a sparse model that is wrong shows here
+    centres = "%.1f cm" % (100 * json.load(open(os.path.join(room, "eval_sparse", "eval.json")))["pose_rms_m"])
+except Exception:
+    pass
 registered = "?"
 try:  # the largest model's images of all the photos
     models = json.load(open(os.path.join(room, "ws", "sparse_models.json")))
@@ -65,8 +76,8 @@ try:  # the largest model's images of all the photos
     registered = "%d/%d in %d" % (sizes[0], sum(sizes) + len(models["unregistered"]), len(sizes))
 except Exception:
     pass
-print("%-13s %-5s images %-9s err %+7.2f %%  p %.2f  %-14s | scan+cameras %-18s | oracle %s | run rc %s %s s | registered %s models" %
-      (kind, seed, status, err, post, cover, scan, oracle, rc, seconds, registered))
+print("%-13s %-5s images %-9s err %+7.2f %%  p %.2f  %-14s | scan+cameras %-18s | oracle %s | run rc %s %s s | registered %s models | centres %s" %
+      (kind, seed, status, err, post, cover, scan, oracle, rc, seconds, registered, centres))
 EOF
     tail -1 "$out/rows.txt"
   done
