@@ -163,7 +163,7 @@ void MatchPairsWithColmap(SparseRun& run, const Database& db, const ImagePairs& 
     for (const auto& [a, b] : pairs) out << name.at(a) << ' ' << name.at(b) << '\n';
     if (!out) throw Error(ErrorKind::kInternal, "cannot write " + list.string());
   }
-  run.colmap.Run("mapping", "matches_importer",
+  run.colmap.Run("rematch_matching", "matches_importer",
                  {"--database_path", run.ws.database().string(), "--match_list_path", list.string(), "--match_type",
                   "pairs", "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", std::to_string(run.threads)},
                  run.run_opts);
@@ -214,6 +214,9 @@ RematchFigures RematchUnregistered(SparseRun& run, std::size_t images, const fs:
     fs::rename(previous, run.ws.sparse());
   };
   std::pair<std::size_t, Reconstruction> second;
+  // The second mapping logs as WS/log/mapping.log; the first one's log stays beside it.
+  std::error_code ec;
+  fs::rename(run.ws.log_dir() / "mapping.log", run.ws.log_dir() / "mapping_first.log", ec);
   try {
     RunColmapMapper(run, images, images_dir, kind);
     second = AdoptModels(run.ws);

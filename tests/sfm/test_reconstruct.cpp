@@ -192,6 +192,9 @@ TEST(Reconstruct, ImagesTheFirstMappingLeftOutAreMatchedAgainAndMapped) {
   EXPECT_GT(s.registered, first);
   EXPECT_GE(s.registered, first + 10) << "first mapping " << first;  // 13 -> 25 here; exhaustive pairs: 30
   EXPECT_EQ(m["second_mapping"], 1.0) << "the second mapping's model kept";
+  EXPECT_TRUE(fs::exists(ws.log_dir() / "mapping.log"));
+  EXPECT_TRUE(fs::exists(ws.log_dir() / "mapping_first.log")) << "the first mapping's log kept beside the second's";
+  EXPECT_FALSE(fs::exists(once.log_dir() / "mapping_first.log"));
   // Every pair of a left-out image with an image it was not paired with: at most 29 each.
   EXPECT_GT(m["rematch_pairs"].get<double>(), 0.0);
   EXPECT_LE(m["rematch_pairs"].get<double>(), (30.0 - first) * 29);
