@@ -319,10 +319,16 @@ void CheckDecided(const Refined& best, const ScaleContext& ctx, double median_ca
                   ScaleEstimate& est) {
   const std::vector<ScaleMode>& modes = est.modes;
   if (best.assigned < opt.min_assigned) {
+    // What the pieces found could be, each reading with the scale it would give: one table top
+    // alone could as well be a worktop or a bed.
+    const std::string readings = best.assigned > 0 && !modes.empty()
+                                     ? "; what they could be: " + Readings(modes) +
+                                           "; another piece of furniture would decide"
+                                     : "";
     throw Error(ErrorKind::kScaleUndetermined,
                 "scale undetermined: only " + std::to_string(best.assigned) + " segment" +
                     (best.assigned == 1 ? "" : "s") + " fit a furniture class (" + modes[0].explanation +
-                    "); at least " + std::to_string(opt.min_assigned) + " are needed");
+                    "); at least " + std::to_string(opt.min_assigned) + " are needed" + readings);
   }
   if (modes[0].posterior >= opt.min_mode_posterior) return;
   RefuseOrKeepAmbiguous(est, opt,

@@ -300,6 +300,12 @@ TEST(Estimator, RefusalsNameWhatIsMissing) {
 
   msg = ErrorMessage([&] { EstimateScale({Horizontal(0, 0.46)}, {}, priors); }, ErrorKind::kScaleUndetermined);
   EXPECT_NE(msg.find("only 1 segment"), std::string::npos) << msg;
+  // A lone top of no size is a seat or a table top: both readings named, each with its scale.
+  msg = ErrorMessage([&] { EstimateScale({Horizontal(0, 1.0)}, {}, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("what they could be: "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("are table_top (1)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("are chair_seat (1)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("another piece of furniture would decide"), std::string::npos) << msg;
 
   // Heights in a ratio no two furniture classes have: 1 : 3.
   msg = ErrorMessage([&] { EstimateScale({Horizontal(0, 1.0), Horizontal(1, 3.0), Horizontal(2, 9.0)}, {}, priors); },
