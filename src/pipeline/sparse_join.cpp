@@ -19,6 +19,9 @@ namespace {
 // larger model's, has a wrong join in it (a mapping stays well under a pixel on sharp images).
 constexpr double kMaxJoinedErrorPx = 2.0;
 constexpr double kMaxJoinedErrorRatio = 2.0;
+// Each join triangulates and adjusts the whole model again: a mapping that left many small models
+// sharing cameras with the largest tries the largest of them only.
+constexpr std::size_t kMaxJoinTries = 8;
 
 // The merged poses triangulated and adjusted by COLMAP in scratch folders of WS/sparse.tmp;
 // nullopt when COLMAP gives up on them.
@@ -52,7 +55,7 @@ std::optional<Reconstruction> TriangulateAndAdjust(SparseRun& run, const fs::pat
   return out;
 }
 
-// The models WS/sparse holds besides the largest (sparse/0).
+// The models WS/sparse holds besides the largest (sparse/0), largest first as AdoptModels numbered them.
 std::vector<Reconstruction> OtherModels(const Workspace& ws) {
   std::vector<Reconstruction> others;
   for (int i = 1; HasModel(ws.sparse() / std::to_string(i)); ++i) others.push_back(ReadModel(ws.sparse() / std::to_string(i)));
@@ -62,7 +65,7 @@ std::vector<Reconstruction> OtherModels(const Workspace& ws) {
 // One join of `model` with one of `others` that holds images it lacks, kept when it reprojects well.
 bool JoinOne(SparseRun& run, const fs::path& images_dir, Reconstruction& model, std::vector<Reconstruction>& others,
              JoinFigures& fig) {
-  for (auto it = others.begin(); it != others.end(); ++it) {
+  for (auto it = others.begin(); it != others.end() && fig.tried < kMaxJoinTries; ++it) {
     const bool adds = std::any_of(it->images.begin(), it->images.end(),
                                   [&](const auto& im) { return !model.images.count(im.first); });
     if (!adds) continue;
