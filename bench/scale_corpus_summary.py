@@ -15,6 +15,11 @@ def post_of(line):
     return float(re.search(r"  p ([0-9.]+)", line).group(1))
 
 
+def holds(line):
+    """The 95 % interval column says "in" (other columns may hold the word too)."""
+    return re.search(r"  p [0-9.]+  in ", line) is not None
+
+
 def quantile(v, p):
     if not v:
         return float("nan")
@@ -29,7 +34,7 @@ def summary(rows):
     okdec = [l for l in dec if " images ok " in l]
     err = sorted(abs(err_of(l)) for l in okdec)
     wrong = sum(abs(err_of(l)) > 5 for l in ok)
-    cover = sum(" in " in l for l in ok)
+    cover = sum(holds(l) for l in ok)
     far = sum(1 for l in ok if re.search(r"miss ([0-9.]+)", l) and float(re.search(r"miss ([0-9.]+)", l).group(1)) > 2)
     ns = [l for l in rows if l.startswith("nonstandard")]
     print("images       rooms %d | oracle decides %d, answered %d (%.0f %%) | median |err| %.2f %% p90 %.2f %% | "
