@@ -107,6 +107,7 @@ void ApplySettings(const char* spec, MetricOptions& mo, SegmentOptions& seg) {
     if (key == "class_correlation") so.class_correlation = v;
     else if (key == "min_mode_posterior") so.min_mode_posterior = v;
     else if (key == "max_rel_sigma") so.max_rel_sigma = v;
+    else if (key == "max_surface_tilt_deg") so.max_surface_tilt_deg = v;
     else if (key == "min_height_ratio") so.min_height_ratio = v;
     else if (key == "use_room_priors") so.use_room_priors = v != 0;
     else if (key == "background_weight") priors.background_weight = v;

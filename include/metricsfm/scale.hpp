@@ -90,6 +90,11 @@ struct ScaleOptions {
   double max_rel_sigma = 0.05;
   double min_weight_points = 60;    // a segment with fewer points counts partially
   std::size_t min_points = 12;      // segments with fewer points are ignored
+  // Furniture tops and seats are level: a horizontal segment whose plane tilts further than this
+  // from level (the gravity is known to a fraction of a degree) is a fit across surfaces at
+  // different heights (books on a shelf, a cushion and an armrest) or a sloped one, and is no
+  // height evidence (`--max-surface-tilt`; 0 = every horizontal segment).
+  double max_surface_tilt_deg = 5.0;
   bool require_floor = true;        // refuse when the alignment found no floor, unless ...
   // ... it was seen in parts (at least this share of the cloud on its level) and the cameras, at
   // the estimated scale, stand where hand-held cameras are held above a floor (median height).

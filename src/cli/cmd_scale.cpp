@@ -99,6 +99,10 @@ void AddScaleFlags(CLI::App* cmd, ScaleCommand& c) {
   cmd->add_option("--priors", c.priors, "Furniture priors table (JSON, docs/scale.md) instead of the bundled one");
   cmd->add_flag("--accept-best", c.scale.metric.scale.accept_best,
                 "When several scales fit about equally, write the best reading anyway, with status \"ambiguous\"");
+  cmd->add_option("--max-surface-tilt", c.scale.metric.scale.max_surface_tilt_deg,
+                  "Horizontal surfaces tilted more than this many degrees from level are no furniture height "
+                  "(0: every one)")
+      ->capture_default_str();
 }
 
 namespace {

@@ -153,6 +153,8 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
     o.points = static_cast<double>(s.num_points);
     if (s.kind == SegmentClass::kHorizontal && s.height > 0) {
       if (ctx.ceiling_height > 0 && s.height > 0.97 * ctx.ceiling_height) continue;
+      if (opt.max_surface_tilt_deg > 0 && std::abs(s.normal.z()) < std::cos(opt.max_surface_tilt_deg * std::numbers::pi / 180))
+        continue;
       o.height = s.height;
       o.length = s.extent[0];
       o.width = s.extent[1];

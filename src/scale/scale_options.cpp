@@ -14,6 +14,7 @@ void ScaleOptions::Check() const {
   CheckLess("ScaleOptions.min_camera_height_m", min_camera_height_m, "ScaleOptions.max_camera_height_m",
             max_camera_height_m);
   CheckRange("ScaleOptions.grid_step", grid_step, 1e-6, 0.1);
+  CheckRange("ScaleOptions.max_surface_tilt_deg", max_surface_tilt_deg, 0.0, 90.0);
 }
 
 OptionList ScaleOptions::ToList() const {
@@ -24,6 +25,7 @@ OptionList ScaleOptions::ToList() const {
   l.Add("min_camera_height_m", min_camera_height_m).Add("max_camera_height_m", max_camera_height_m);
   l.Add("use_room_priors", use_room_priors).Add("grid_step", grid_step).Add("accept_best", accept_best);
   l.Add("min_height_ratio", min_height_ratio).Add("max_rel_sigma", max_rel_sigma);
+  l.Add("max_surface_tilt_deg", max_surface_tilt_deg);
   return l;
 }
 

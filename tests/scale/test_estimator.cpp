@@ -2,6 +2,7 @@
 // distractors, the class ratios choosing the right mode, and each documented refusal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -198,6 +199,38 @@ TEST(Estimator, AnyReadingTheRoomContradictsIsNotOk) {
             std::string::npos) << cams;
   ctx.camera_heights.assign(12, 1.5);
   EXPECT_EQ(EstimateScale(segs, ctx, priors).status, "ok");
+}
+
+// A horizontal segment whose plane tilts 6.5 degrees from level (book tops on a shelf board fitted
+// as one plane, from photos) is no furniture top: with two seats it would make a counter-and-seats
+// reading. Level within a degree, the same surface is evidence.
+TEST(Estimator, ATiltedSurfaceIsNoFurnitureHeight) {
+  const PriorTable priors = BundledPriors();
+  std::vector<PlaneSegment> segs = {Horizontal(0, 0.45), Horizontal(1, 0.47), Horizontal(2, 0.90)};
+  PlaneSegment floor = Horizontal(3, 0.0, 5000);
+  floor.is_floor = true;
+  segs.push_back(floor);
+  const auto tilt = [&](double deg) {
+    const double a = deg * M_PI / 180;
+    segs[2].normal = {std::sin(a), 0, std::cos(a)};
+  };
+  const auto uses_top = [](const ScaleEstimate& e) {
+    return std::any_of(e.evidence.begin(), e.evidence.end(), [](const auto& ev) { return ev.segment == 2; });
+  };
+  ScaleOptions best;
+  best.accept_best = true;
+  tilt(1.0);
+  const ScaleEstimate level = EstimateScale(segs, {}, priors, best);
+  EXPECT_EQ(level.status, "ok");
+  EXPECT_TRUE(uses_top(level));
+  tilt(6.5);
+  const std::string msg = ErrorMessage([&] { EstimateScale(segs, {}, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_FALSE(msg.empty());
+  const ScaleEstimate tilted = EstimateScale(segs, {}, priors, best);
+  EXPECT_NE(tilted.status, "ok");
+  EXPECT_FALSE(uses_top(tilted));
+  best.max_surface_tilt_deg = 0;  // every horizontal segment, as before the rule
+  EXPECT_TRUE(uses_top(EstimateScale(segs, {}, priors, best)));
 }
 
 TEST(Estimator, AFloorSeenInPartsNeedsTheCamerasToConfirmIt) {
