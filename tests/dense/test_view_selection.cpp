@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "metricsfm/dense.hpp"
+#include "metricsfm/io/camera_models.hpp"
 #include "metricsfm/io/reconstruction.hpp"
 
 using namespace metricsfm;
@@ -37,12 +38,8 @@ Image CameraAt(std::uint32_t id, const Eigen::Vector3d& centre, double yaw = 0) 
 // the wall y = 2, each seen by the frames within 0.3 m of it and by any far camera within 0.3 m.
 Reconstruction WalkAndThreeStrays() {
   Reconstruction model;
-  Camera cam;
+  Camera cam = MakeCamera(CameraModelId::kPinhole, 640, 480, 500);
   cam.camera_id = 1;
-  cam.model = CameraModelId::kPinhole;
-  cam.width = 640;
-  cam.height = 480;
-  cam.params = {500, 500, 320, 240};
   model.cameras.emplace(1, cam);
   for (std::uint32_t i = 0; i < 100; ++i) model.images.emplace(i + 1, CameraAt(i + 1, {0.02 * i, 0, 1.5}));
   for (std::uint32_t k = 0; k < 3; ++k) model.images.emplace(101 + k, CameraAt(101 + k, {10.0 + 2 * k, 0, 1.5}));

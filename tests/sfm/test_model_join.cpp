@@ -6,6 +6,7 @@
 #include <random>
 
 #include "metricsfm/error.hpp"
+#include "metricsfm/io/camera_models.hpp"
 #include "metricsfm/sfm/model_join.hpp"
 
 namespace metricsfm {
@@ -45,12 +46,8 @@ SplitModel Split(int points, int outliers, std::uint32_t seed) {
   m.b_to_a.rotation = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
   m.b_to_a.translation = Eigen::Vector3d(3, -1, 0.4);
   const Similarity a_to_b = m.b_to_a.Inverse();
-  Camera cam;
+  Camera cam = MakeCamera(CameraModelId::kPinhole, 800, 600, 600);
   cam.camera_id = 1;
-  cam.model = CameraModelId::kPinhole;
-  cam.width = 800;
-  cam.height = 600;
-  cam.params = {600, 600, 400, 300};
   m.a.cameras[1] = m.b.cameras[1] = cam;
   std::vector<Image> truth;  // every camera in a's frame
   for (std::uint32_t id = 1; id <= 5; ++id) {
