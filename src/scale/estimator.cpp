@@ -377,13 +377,10 @@ std::vector<ScaleEvidence> Evidence(const Mixture& mix, const std::vector<Furnit
   return out;
 }
 
-}  // namespace
-
-ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const ScaleContext& ctx,
-                            const PriorTable& priors, const ScaleOptions& opt) {
-  const bool partial_floor = UsesPartialFloor(ctx, opt);
-  const ClassComponents cc = scale_internal::EnabledComponents(priors);
-  const Candidates cand = scale_internal::FindCandidates(segments, ctx, opt, !cc.doors.empty());
+// The estimate from the candidates (EstimateScale, which adds what the candidates left out to a refusal).
+ScaleEstimate EstimateFromCandidates(const Candidates& cand, const scale_internal::ClassComponents& cc,
+                                     const ScaleContext& ctx, const PriorTable& priors, const ScaleOptions& opt,
+                                     bool partial_floor) {
   const Mixture mix = scale_internal::BuildMixture(cand, cc, priors.background_weight);
   const double median_camera = MedianCameraHeight(ctx);
   const Grid grid = SearchGrid(mix, ctx, opt, partial_floor, median_camera);
@@ -407,6 +404,25 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
   est.evidence = Evidence(mix, cc.classes, best, est.scale);
   if (opt.use_room_priors) est.cues = RoomCues(ctx, median_camera, est.modes);
   return est;
+}
+
+}  // namespace
+
+ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const ScaleContext& ctx,
+                            const PriorTable& priors, const ScaleOptions& opt) {
+  const bool partial_floor = UsesPartialFloor(ctx, opt);
+  const ClassComponents cc = scale_internal::EnabledComponents(priors);
+  const Candidates cand = scale_internal::FindCandidates(segments, ctx, opt, !cc.doors.empty());
+  try {
+    ScaleEstimate est = EstimateFromCandidates(cand, cc, ctx, priors, opt, partial_floor);
+    if (est.status == "ambiguous" && cand.tilted > 0)
+      est.warnings.push_back(scale_internal::TiltedNote(cand.tilted, opt).substr(2));
+    return est;
+  } catch (const Error& e) {
+    // A refusal says what was left out, so that a user can tell a bare room from a tilted model.
+    if (e.kind() != ErrorKind::kScaleUndetermined || cand.tilted == 0) throw;
+    throw Error(e.kind(), e.what() + scale_internal::TiltedNote(cand.tilted, opt));
+  }
 }
 
 }  // namespace metricsfm

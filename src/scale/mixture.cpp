@@ -153,8 +153,10 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
     o.points = static_cast<double>(s.num_points);
     if (s.kind == SegmentClass::kHorizontal && s.height > 0) {
       if (ctx.ceiling_height > 0 && s.height > 0.97 * ctx.ceiling_height) continue;
-      if (opt.max_surface_tilt_deg > 0 && std::abs(s.normal.z()) < std::cos(opt.max_surface_tilt_deg * std::numbers::pi / 180))
+      if (opt.max_surface_tilt_deg > 0 && std::abs(s.normal.z()) < std::cos(opt.max_surface_tilt_deg * std::numbers::pi / 180)) {
+        ++out.tilted;
         continue;
+      }
       o.height = s.height;
       o.length = s.extent[0];
       o.width = s.extent[1];
@@ -176,12 +178,23 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
   }
   if (horizontal == 0)
     throw Error(ErrorKind::kScaleUndetermined,
-                "scale undetermined: no horizontal surfaces above the floor (seats, table tops, counters) were found");
+                "scale undetermined: no horizontal surfaces above the floor (seats, table tops, counters) were found" +
+                    TiltedNote(out.tilted, opt));
   FindRuns(flat, flat_segments);
   out.obs.insert(out.obs.begin(), flat.begin(), flat.end());
   out.is_door.insert(out.is_door.begin(), flat.size(), false);
   for (auto& o : out.obs) o.log_h = std::log(o.height);
   return out;
+}
+
+std::string TiltedNote(std::size_t tilted, const ScaleOptions& opt) {
+  if (tilted == 0) return "";
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "; %zu horizontal surface%s tilted more than %g degrees from level %s not read as furniture "
+                "(--max-surface-tilt)",
+                tilted, tilted == 1 ? "" : "s", opt.max_surface_tilt_deg, tilted == 1 ? "was" : "were");
+  return buf;
 }
 
 // One mixture over both kinds: horizontal observations first, then the doors shifted by kDoorShift

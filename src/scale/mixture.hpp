@@ -50,7 +50,11 @@ ClassComponents EnabledComponents(const PriorTable& priors);
 struct Candidates {
   std::vector<Observation> obs;  // horizontal ones in segment order, then doors
   std::vector<bool> is_door;
+  std::size_t tilted = 0;        // horizontal segments left out for their tilt (max_surface_tilt_deg)
 };
+
+// "; N horizontal surfaces ... were not read as furniture (...)" for a refusal, or "" when none was.
+std::string TiltedNote(std::size_t tilted, const ScaleOptions& opt);
 
 // Candidate observations: horizontal surfaces above the floor (not the undersides of slabs), and
 // floor-standing doors when `want_doors`. Throws kScaleUndetermined when no horizontal one is found.

@@ -225,10 +225,13 @@ TEST(Estimator, ATiltedSurfaceIsNoFurnitureHeight) {
   EXPECT_TRUE(uses_top(level));
   tilt(6.5);
   const std::string msg = ErrorMessage([&] { EstimateScale(segs, {}, priors); }, ErrorKind::kScaleUndetermined);
-  EXPECT_FALSE(msg.empty());
+  EXPECT_NE(msg.find("1 horizontal surface tilted more than 5 degrees from level was not read as furniture"),
+            std::string::npos) << msg;
   const ScaleEstimate tilted = EstimateScale(segs, {}, priors, best);
   EXPECT_NE(tilted.status, "ok");
   EXPECT_FALSE(uses_top(tilted));
+  EXPECT_TRUE(std::any_of(tilted.warnings.begin(), tilted.warnings.end(),
+                          [](const std::string& w) { return w.find("tilted more than 5 degrees") != std::string::npos; }));
   best.max_surface_tilt_deg = 0;  // every horizontal segment, as before the rule
   EXPECT_TRUE(uses_top(EstimateScale(segs, {}, priors, best)));
 }
