@@ -14,7 +14,7 @@ void ScaleOptions::Check() const {
   CheckLess("ScaleOptions.min_camera_height_m", min_camera_height_m, "ScaleOptions.max_camera_height_m",
             max_camera_height_m);
   CheckRange("ScaleOptions.grid_step", grid_step, 1e-6, 0.1);
-  CheckRange("ScaleOptions.max_surface_tilt_deg", max_surface_tilt_deg, 0.0, 90.0);
+  CheckRange("--max-surface-tilt", max_surface_tilt_deg, 0.0, 90.0);
 }
 
 OptionList ScaleOptions::ToList() const {
