@@ -416,12 +416,12 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
   try {
     ScaleEstimate est = EstimateFromCandidates(cand, cc, ctx, priors, opt, partial_floor);
     if (est.status == "ambiguous" && cand.tilted > 0)
-      est.warnings.push_back(scale_internal::TiltedNote(cand.tilted, opt).substr(2));
+      est.warnings.push_back(scale_internal::TiltedNote(cand.tilted, opt));
     return est;
   } catch (const Error& e) {
     // A refusal says what was left out, so that a user can tell a bare room from a tilted model.
     if (e.kind() != ErrorKind::kScaleUndetermined || cand.tilted == 0) throw;
-    throw Error(e.kind(), e.what() + scale_internal::TiltedNote(cand.tilted, opt));
+    throw Error(e.kind(), e.what() + ("; " + scale_internal::TiltedNote(cand.tilted, opt)));
   }
 }
 

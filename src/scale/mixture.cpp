@@ -179,7 +179,7 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
   if (horizontal == 0)
     throw Error(ErrorKind::kScaleUndetermined,
                 "scale undetermined: no horizontal surfaces above the floor (seats, table tops, counters) were found" +
-                    TiltedNote(out.tilted, opt));
+                    (out.tilted > 0 ? "; " + TiltedNote(out.tilted, opt) : ""));
   FindRuns(flat, flat_segments);
   out.obs.insert(out.obs.begin(), flat.begin(), flat.end());
   out.is_door.insert(out.is_door.begin(), flat.size(), false);
@@ -188,10 +188,9 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
 }
 
 std::string TiltedNote(std::size_t tilted, const ScaleOptions& opt) {
-  if (tilted == 0) return "";
   char buf[200];
   std::snprintf(buf, sizeof buf,
-                "; %zu horizontal surface%s tilted more than %g degrees from level %s not read as furniture "
+                "%zu horizontal surface%s tilted more than %g degrees from level %s not read as furniture "
                 "(--max-surface-tilt)",
                 tilted, tilted == 1 ? "" : "s", opt.max_surface_tilt_deg, tilted == 1 ? "was" : "were");
   return buf;

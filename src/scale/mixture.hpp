@@ -53,7 +53,7 @@ struct Candidates {
   std::size_t tilted = 0;        // horizontal segments left out for their tilt (max_surface_tilt_deg)
 };
 
-// "; N horizontal surfaces ... were not read as furniture (...)" for a refusal, or "" when none was.
+// "N horizontal surfaces tilted ... were not read as furniture (...)", for a refusal or a warning.
 std::string TiltedNote(std::size_t tilted, const ScaleOptions& opt);
 
 // Candidate observations: horizontal surfaces above the floor (not the undersides of slabs), and
