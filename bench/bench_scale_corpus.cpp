@@ -110,6 +110,7 @@ void ApplySettings(const char* spec, MetricOptions& mo, SegmentOptions& seg) {
     else if (key == "max_surface_tilt_deg") so.max_surface_tilt_deg = v;
     else if (key == "min_height_ratio") so.min_height_ratio = v;
     else if (key == "use_room_priors") so.use_room_priors = v != 0;
+    else if (key == "use_side_cover") so.use_side_cover = v != 0;
     else if (key == "background_weight") priors.background_weight = v;
     else if (key == "refine") mo.refine = v != 0;  // 0: the estimator's scale as it is, no Ceres refinement
     else if (key == "seg.ceiling_min_plan_span") seg.ceiling_min_plan_span = v;

@@ -36,6 +36,9 @@ struct FurniturePrior {
   double mark_sd = 0;               // spread of one mark (metres)
   double min_length = 0, min_width = 0;  // smallest plausible surface (metres), 0 = any
   double max_length = 0, max_width = 0;  // largest plausible surface (metres), 0 = any
+  // "below": "open": the surface stands on legs (a table, a chair), so a top whose outline is
+  // closed by sides down toward the floor (PlaneSegment::side_cover) is unlikely to be it.
+  bool open_below = false;
   double weight = 1;                // relative mixture weight
   // Heavy tail: real pieces stray from any standard (a low desk, a high stool), so each class is
   // a core Gaussian plus a share `tail_weight` of one `tail_sd_factor` times wider: a piece far
@@ -95,6 +98,9 @@ struct ScaleOptions {
   // different heights (books on a shelf, a cushion and an armrest) or a sloped one, and is no
   // height evidence (`--max-surface-tilt`; 0 = every horizontal segment).
   double max_surface_tilt_deg = 5.0;
+  // Read a top's sides (PlaneSegment::side_cover): a box is no table top or chair seat
+  // (`--no-side-cover` to ignore them).
+  bool use_side_cover = true;
   bool require_floor = true;        // refuse when the alignment found no floor, unless ...
   // ... it was seen in parts (at least this share of the cloud on its level) and the cameras, at
   // the estimated scale, stand where hand-held cameras are held above a floor (median height).

@@ -23,6 +23,10 @@ struct PlaneSegment {
   bool is_floor = false;
   bool is_ceiling = false;
   double thickness = 0.0;           // rms distance of the points from the plane (model units)
+  // Horizontal surfaces above the floor: the share of the outline (where nothing of the room rises
+  // above it) under which a surface reaches down toward the floor, as a box's sides do (a cabinet,
+  // a counter's fronts, a sofa) and a table's or a chair's legs do not. -1 where unknown.
+  double side_cover = -1.0;
 };
 
 }  // namespace metricsfm
@@ -61,6 +65,8 @@ struct SegmentOptions {
   double ceiling_max_above_share = 0.005;
   // Such a layer also spans at least this share of the largest horizontal segment's length in plan.
   double ceiling_min_plan_span = 0.15;
+  // Measure each horizontal top's side cover (PlaneSegment::side_cover): is it a box or on legs.
+  bool measure_side_cover = true;
 
   void Check() const;               // kUsage naming the option
   OptionList ToList() const;        // what changes the output (not threads)

@@ -103,6 +103,8 @@ void AddScaleFlags(CLI::App* cmd, ScaleCommand& c) {
                   "Horizontal surfaces tilted more than this many degrees from level are no furniture height "
                   "(0: every one)")
       ->capture_default_str();
+  cmd->add_flag("!--no-side-cover", c.scale.metric.scale.use_side_cover,
+                "Read a table top or a chair seat from a top whether or not sides reach from it to the floor as a box's do");
 }
 
 namespace {

@@ -57,7 +57,8 @@ json SegmentsJson(const Segmentation& seg) {
                     {"num_points", s.num_points},
                     {"is_floor", s.is_floor},
                     {"is_ceiling", s.is_ceiling},
-                    {"thickness", s.thickness}});
+                    {"thickness", s.thickness},
+                    {"side_cover", s.side_cover}});
   json j = {{"segments", list}, {"point_spacing", seg.point_spacing}, {"voxel_size", seg.voxel_size}};
   j["ceiling_height"] = seg.ceiling_height ? json(*seg.ceiling_height) : json(nullptr);
   return j;
@@ -206,6 +207,7 @@ std::vector<PlaneSegment> ReadSegmentsJson(const fs::path& file) {
     s.is_floor = Get<bool>(e, "is_floor", file, where);
     s.is_ceiling = Get<bool>(e, "is_ceiling", file, where);
     if (e.contains("thickness")) s.thickness = Get<double>(e, "thickness", file, where);
+    if (e.contains("side_cover")) s.side_cover = Get<double>(e, "side_cover", file, where);
     out.push_back(s);
   }
   return out;

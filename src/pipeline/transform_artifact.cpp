@@ -23,16 +23,16 @@ void EvidenceJson(const MetricResult& r, const AlignedScene& scene, json& eviden
     for (const auto& x : scene.segmentation.segments)
       if (x.id == e.segment) seg = &x;
     const double h_m = seg ? r.aligned_to_metric.Apply(seg->centroid).z() : e.height_model * s;
+    json entry;
     if (e.weight > 0)
-      evidence.push_back({{"segment", e.segment},
-                          {"class", e.cls},
-                          {"height_model", e.height_model},
-                          {"height_m", h_m},
-                          {"prior_mean_m", e.prior_mean_m},
-                          {"prior_sigma_m", e.prior_sigma_m},
-                          {"weight", e.weight}});
+      entry = {{"segment", e.segment},          {"class", e.cls},
+               {"height_model", e.height_model}, {"height_m", h_m},
+               {"prior_mean_m", e.prior_mean_m}, {"prior_sigma_m", e.prior_sigma_m},
+               {"weight", e.weight}};
     else
-      background.push_back({{"segment", e.segment}, {"height_model", e.height_model}, {"height_m", h_m}});
+      entry = {{"segment", e.segment}, {"height_model", e.height_model}, {"height_m", h_m}};
+    if (seg && seg->side_cover >= 0) entry["side_cover"] = seg->side_cover;
+    (e.weight > 0 ? evidence : background).push_back(entry);
   }
 }
 

@@ -415,13 +415,15 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
   const Candidates cand = scale_internal::FindCandidates(segments, ctx, opt, !cc.doors.empty());
   try {
     ScaleEstimate est = EstimateFromCandidates(cand, cc, ctx, priors, opt, partial_floor);
-    if (est.status == "ambiguous" && cand.tilted > 0)
-      est.warnings.push_back(scale_internal::TiltedNote(cand.tilted, opt));
+    const std::string left_out = scale_internal::LeftOutNote(cand, opt);
+    if (est.status == "ambiguous" && !left_out.empty()) est.warnings.push_back(left_out);
     return est;
   } catch (const Error& e) {
-    // A refusal says what was left out, so that a user can tell a bare room from a tilted model.
-    if (e.kind() != ErrorKind::kScaleUndetermined || cand.tilted == 0) throw;
-    throw Error(e.kind(), e.what() + ("; " + scale_internal::TiltedNote(cand.tilted, opt)));
+    // A refusal says what was left out, so that a user can tell a bare room from a tilted model
+    // or a room of cabinets.
+    const std::string left_out = scale_internal::LeftOutNote(cand, opt);
+    if (e.kind() != ErrorKind::kScaleUndetermined || left_out.empty()) throw;
+    throw Error(e.kind(), e.what() + ("; " + left_out));
   }
 }
 

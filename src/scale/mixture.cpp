@@ -26,13 +26,27 @@ constexpr double kSizeSlack = 0.75;
 constexpr double kMaxSizeSlack = 0.9;
 const double kLogSmall = std::log(0.02);
 
-// log of the size factor of observation o for component c at scale exp(u).
+// A top on legs (table, chair) leaves its outline open below; sides down toward the floor along
+// most of it make a box. Up to kOpenCoverLo of the outline closed is a table (legs, a drawer unit,
+// a chair pushed in): on the photo corpus's dense clouds 195 of 198 tops and seats of tables, desks
+// and chairs cover under 0.35, none 0.5. From there to kOpenCoverHi the claim of an open class
+// fades to the size gate's 0.02 (cabinets, counters, sideboards: 33 of 62 cover 0.35 or more).
+constexpr double kOpenCoverLo = 0.35, kOpenCoverHi = 0.6;
+
+double SidesTerm(const Observation& o, const Component& c) {
+  if (!c.open_below || o.side_cover < 0) return 0;
+  return kLogSmall * std::clamp((o.side_cover - kOpenCoverLo) / (kOpenCoverHi - kOpenCoverLo), 0.0, 1.0);
+}
+
+// log of the size factor of observation o for component c at scale exp(u), with its sides'.
 double SizeTerm(const Observation& o, const Component& c, double s) {
-  if (o.length <= 0) return 0;
-  if (o.run_length * s < kSizeSlack * c.min_length || o.run_width * s < kSizeSlack * c.min_width) return kLogSmall;
+  const double sides = SidesTerm(o, c);
+  if (o.length <= 0) return sides;
+  if (o.run_length * s < kSizeSlack * c.min_length || o.run_width * s < kSizeSlack * c.min_width)
+    return kLogSmall + sides;
   if (c.max_length > 0 && (o.length * s > c.max_length / kMaxSizeSlack || o.width * s > c.max_width / kMaxSizeSlack))
-    return kLogSmall;
-  return 0;
+    return kLogSmall + sides;
+  return sides;
 }
 
 double LogNormalPdf(double x, double m, double s) {
@@ -61,7 +75,6 @@ std::vector<bool> FindUndersides(const std::vector<PlaneSegment>& segments) {
   }
   return underside;
 }
-
 
 // Horizontal fragments at one height (within 1.2 % and twice their spread) whose footprints come
 // within half their height of each other (45 cm at a worktop: a sink or a hob) form one run;
@@ -132,6 +145,7 @@ ClassComponents EnabledComponents(const PriorTable& priors) {
         comps.push_back({static_cast<int>(k), m, c.mark_sd, std::log(m), c.mark_sd / m, pi / c.marks.size(), c.min_length,
                          c.min_width, c.max_length, c.max_width});
     }
+    for (auto it = comps.rbegin(); it != comps.rend() && it->cls == static_cast<int>(k); ++it) it->open_below = c.open_below;
   }
   return out;
 }
@@ -161,6 +175,8 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
       o.length = s.extent[0];
       o.width = s.extent[1];
       o.meas = std::min(0.05, 0.5 * s.height_spread / s.height) + 0.002;
+      if (opt.use_side_cover) o.side_cover = s.side_cover;
+      out.boxed += o.side_cover >= kOpenCoverHi;
       flat.push_back(o);
       flat_segments.push_back(&s);
       ++horizontal;
@@ -179,7 +195,7 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
   if (horizontal == 0)
     throw Error(ErrorKind::kScaleUndetermined,
                 "scale undetermined: no horizontal surfaces above the floor (seats, table tops, counters) were found" +
-                    (out.tilted > 0 ? "; " + TiltedNote(out.tilted, opt) : ""));
+                    (out.tilted > 0 ? "; " + LeftOutNote(out, opt) : std::string()));
   FindRuns(flat, flat_segments);
   out.obs.insert(out.obs.begin(), flat.begin(), flat.end());
   out.is_door.insert(out.is_door.begin(), flat.size(), false);
@@ -187,13 +203,24 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
   return out;
 }
 
-std::string TiltedNote(std::size_t tilted, const ScaleOptions& opt) {
+std::string LeftOutNote(const Candidates& cand, const ScaleOptions& opt) {
+  std::string note;
   char buf[200];
-  std::snprintf(buf, sizeof buf,
-                "%zu horizontal surface%s tilted more than %g degrees from level %s not read as furniture "
-                "(--max-surface-tilt)",
-                tilted, tilted == 1 ? "" : "s", opt.max_surface_tilt_deg, tilted == 1 ? "was" : "were");
-  return buf;
+  if (cand.tilted > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "%zu horizontal surface%s tilted more than %g degrees from level %s not read as furniture "
+                  "(--max-surface-tilt)",
+                  cand.tilted, cand.tilted == 1 ? "" : "s", opt.max_surface_tilt_deg, cand.tilted == 1 ? "was" : "were");
+    note = buf;
+  }
+  if (cand.boxed > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "%zu top%s closed by sides down toward the floor, as a cabinet's, %s not read as a table top or a "
+                  "seat (--no-side-cover)",
+                  cand.boxed, cand.boxed == 1 ? "" : "s", cand.boxed == 1 ? "was" : "were");
+    note += (note.empty() ? "" : "; ") + std::string(buf);
+  }
+  return note;
 }
 
 // One mixture over both kinds: horizontal observations first, then the doors shifted by kDoorShift

@@ -22,6 +22,7 @@ struct Observation {
   // hob): what the smallest-size gate reads, so that no fragment is too small to be its surface.
   double run_length = 0, run_width = 0;
   double points = 1;             // number of points
+  double side_cover = -1;        // PlaneSegment::side_cover, -1 = unknown or not read
 };
 
 struct Component {          // one Gaussian in log height: a class, or one mark of a class
@@ -32,6 +33,7 @@ struct Component {          // one Gaussian in log height: a class, or one mark 
   double min_length = 0, min_width = 0;  // metres
   double max_length = 0, max_width = 0;  // metres, 0 = any
   bool tail = false;        // the wide part of a heavy-tailed class
+  bool open_below = false;  // FurniturePrior::open_below
 };
 
 // Doors are matched only against door priors: their log heights and the door components
@@ -51,10 +53,12 @@ struct Candidates {
   std::vector<Observation> obs;  // horizontal ones in segment order, then doors
   std::vector<bool> is_door;
   std::size_t tilted = 0;        // horizontal segments left out for their tilt (max_surface_tilt_deg)
+  std::size_t boxed = 0;         // candidates closed by sides as boxes are: no table top or seat
 };
 
-// "N horizontal surfaces tilted ... were not read as furniture (...)", for a refusal or a warning.
-std::string TiltedNote(std::size_t tilted, const ScaleOptions& opt);
+// What the candidates left out, for a refusal or a warning: "N horizontal surfaces tilted ...
+// were not read as furniture (...)", "N tops closed by sides ... (...)", joined by "; "; "" if none.
+std::string LeftOutNote(const Candidates& cand, const ScaleOptions& opt);
 
 // Candidate observations: horizontal surfaces above the floor (not the undersides of slabs), and
 // floor-standing doors when `want_doors`. Throws kScaleUndetermined when no horizontal one is found.

@@ -171,6 +171,9 @@ FurniturePrior ParseClass(const json& c, std::size_t i, const std::set<std::stri
   ParseRange(c, p, source, where);
   ParseMarks(c, p, source, where);
   ParseSizes(c, p, source, where);
+  const std::string below = Text(c, "below", source, where, false);
+  if (!below.empty() && below != "open" && below != "any") Bad(source, where, "\"below\" must be \"open\" or \"any\"");
+  p.open_below = below == "open";
   p.weight = c.contains("weight") ? Number(c, "weight", source, where) : 1.0;
   if (!(p.weight > 0)) Bad(source, where, "\"weight\" must be positive");
   if (c.contains("default") && !c["default"].is_boolean()) Bad(source, where, "\"default\" is not true/false");

@@ -25,7 +25,7 @@ OptionList ScaleOptions::ToList() const {
   l.Add("min_camera_height_m", min_camera_height_m).Add("max_camera_height_m", max_camera_height_m);
   l.Add("use_room_priors", use_room_priors).Add("grid_step", grid_step).Add("accept_best", accept_best);
   l.Add("min_height_ratio", min_height_ratio).Add("max_rel_sigma", max_rel_sigma);
-  l.Add("max_surface_tilt_deg", max_surface_tilt_deg);
+  l.Add("max_surface_tilt_deg", max_surface_tilt_deg).Add("use_side_cover", use_side_cover);
   return l;
 }
 

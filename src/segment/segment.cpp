@@ -9,6 +9,7 @@
 #include "metricsfm/geometry/plane_analysis.hpp"
 #include "metricsfm/io/point_cloud.hpp"
 #include "metricsfm/segment.hpp"
+#include "side_cover.hpp"
 
 namespace metricsfm {
 namespace {
@@ -339,6 +340,7 @@ Segmentation SegmentPlanes(const PointCloud& aligned, const SegmentOptions& opti
   MeasureSegments(aligned, axes, mom, seg);
   const double tol_base = 3.0 * a.voxel;
   FlagFloorAndCeiling(aligned, options, tol_base, seg);
+  if (options.measure_side_cover) segment_internal::MeasureSideCover(aligned, a.voxel, seg);
   OrientPointNormals(aligned, a, interior, cos_h, tol_base, seg);
   return seg;
 }

@@ -24,7 +24,7 @@ OptionList SegmentOptions::ToList() const {
   l.Add("horizontal_deg", horizontal_deg).Add("min_ceiling_height", min_ceiling_height);
   l.Add("ceiling_min_area_ratio", ceiling_min_area_ratio);
   l.Add("ceiling_min_sparse_area_ratio", ceiling_min_sparse_area_ratio).Add("ceiling_max_above_share", ceiling_max_above_share);
-  l.Add("ceiling_min_plan_span", ceiling_min_plan_span);
+  l.Add("ceiling_min_plan_span", ceiling_min_plan_span).Add("measure_side_cover", measure_side_cover);
   return l;
 }
 

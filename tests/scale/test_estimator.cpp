@@ -236,6 +236,47 @@ TEST(Estimator, ATiltedSurfaceIsNoFurnitureHeight) {
   EXPECT_TRUE(uses_top(EstimateScale(segs, {}, priors, best)));
 }
 
+// A cabinet's top at 0.69 m (sides down to the floor along its outline) is no table top, though
+// its height would pass for one: read as a table it pulls the reading 3-4 % off. A table and two
+// chairs on legs decide the scale alone.
+TEST(Estimator, ABoxIsNoTableTop) {
+  const PriorTable priors = BundledPriors();
+  std::vector<PlaneSegment> segs = {Horizontal(0, 0.46), Horizontal(1, 0.46), Horizontal(2, 0.74),
+                                    Horizontal(3, 0.69, 2000)};
+  for (auto& s : segs) s.side_cover = 0.1;
+  segs[0].extent = segs[1].extent = {0.45, 0.42, 0.01};
+  segs[2].extent = {1.2, 0.8, 0.01};
+  segs[3].extent = {0.8, 0.45, 0.01};  // no bed either
+  segs[3].side_cover = 0.8;
+  PlaneSegment floor = Horizontal(4, 0.0, 5000);
+  floor.is_floor = true;
+  segs.push_back(floor);
+  const auto class_of_cabinet = [](const ScaleEstimate& e) {
+    for (const auto& ev : e.evidence)
+      if (ev.segment == 3) return ev.cls;
+    return std::string("none");
+  };
+  ScaleOptions best;
+  best.accept_best = true;
+  const ScaleEstimate with = EstimateScale(segs, {}, priors, best);
+  EXPECT_EQ(class_of_cabinet(with), "background");
+  EXPECT_NEAR(with.scale, 1.0, 0.01);
+  best.use_side_cover = false;
+  const ScaleEstimate without = EstimateScale(segs, {}, priors, best);
+  std::printf("a box read as a table: scale %.4f, with its sides read: %.4f\n", without.scale, with.scale);
+  EXPECT_EQ(class_of_cabinet(without), "table_top");
+  EXPECT_GT(without.scale, 1.02);
+  // Half-closed (a desk with a drawer unit at one end) still reads as a table.
+  segs[3].side_cover = 0.3;
+  EXPECT_EQ(class_of_cabinet(EstimateScale(segs, {}, priors, ScaleOptions{.accept_best = true})), "table_top");
+  // A chair and a cabinet alone: refused, and the refusal says the cabinet was not taken.
+  segs[3].side_cover = 0.8;
+  const std::vector<PlaneSegment> two = {segs[0], segs[3], segs[4]};
+  const std::string msg = ErrorMessage([&] { EstimateScale(two, {}, priors); }, ErrorKind::kScaleUndetermined);
+  EXPECT_NE(msg.find("; 1 top closed by sides down toward the floor, as a cabinet's, was not read as a table top or a seat"),
+            std::string::npos) << msg;
+}
+
 TEST(Estimator, AFloorSeenInPartsNeedsTheCamerasToConfirmIt) {
   const PriorTable priors = BundledPriors();
   const double f = 3.0;  // model units per metre

@@ -31,6 +31,9 @@ TEST(Priors, BundledTableHoldsTheStandards) {
   EXPECT_NEAR(t.Find("chair_seat")->tail_sd_factor, 3.0, 1e-12);
   EXPECT_GE(t.Find("table_top")->sd, 0.02);   // the thesis measured desk tops at 72-80 cm
   EXPECT_GE(t.Find("chair_seat")->sd, 0.025);  // and accepted seats at 45-53 cm
+  EXPECT_TRUE(t.Find("table_top")->open_below);  // on legs; a counter is a box
+  EXPECT_TRUE(t.Find("chair_seat")->open_below);
+  EXPECT_FALSE(t.Find("kitchen_counter")->open_below);
   const PriorTable own = ParsePriors(R"({"format": "metricsfm-furniture-priors", "tail_weight": 0.2,
       "classes": [{"name": "a", "mean": 0.5, "sd": 0.01}, {"name": "b", "mean": 0.8, "sd": 0.01, "tail_weight": 0}]})",
                                      "own.json", "");
@@ -99,6 +102,8 @@ TEST(Priors, MalformedTablesAreRefused) {
        "tail_weight"},
       {R"({"format": "metricsfm-furniture-priors", "classes": [{"name": "a", "mean": 0.5, "sd": 0.01, "tail_sd_factor": 1}]})",
        "\"tail_sd_factor\" must lie in 1-10"},
+      {R"({"format": "metricsfm-furniture-priors", "classes": [{"name": "a", "mean": 0.5, "sd": 0.01, "below": "shelf"}]})",
+       "\"below\" must be \"open\" or \"any\""},
   };
   for (const auto& c : cases) {
     const std::string msg = ErrorMessage([&] { ParsePriors(c.json, "user.json", ""); });

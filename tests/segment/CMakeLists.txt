@@ -1,1 +1,1 @@
-metricsfm_add_test(test_segment SOURCES test_segment.cpp DEPS metricsfm_segment metricsfm_align metricsfm_synth)
+metricsfm_add_test(test_segment SOURCES test_segment.cpp test_side_cover.cpp DEPS metricsfm_segment metricsfm_align metricsfm_synth)

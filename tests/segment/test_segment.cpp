@@ -2,6 +2,7 @@
 // invariance to scale and rotation; the WS/aligned/ files; the PCL tutorial room scan.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -242,7 +243,10 @@ TEST_F(SegmentTest, AlignedOutputsRoundTrip) {
     EXPECT_DOUBLE_EQ(segs[i].height, scene.segmentation.segments[i].height);
     EXPECT_EQ(segs[i].num_points, scene.segmentation.segments[i].num_points);
     EXPECT_EQ(segs[i].is_floor, scene.segmentation.segments[i].is_floor);
+    EXPECT_DOUBLE_EQ(segs[i].side_cover, scene.segmentation.segments[i].side_cover);
   }
+  EXPECT_TRUE(std::any_of(segs.begin(), segs.end(), [](const PlaneSegment& s) { return s.side_cover >= 0; }))
+      << "the room's furniture tops carry their side cover";
   EXPECT_EQ(ReadCeilingHeight(dir / "aligned" / "segments.json"), scene.segmentation.ceiling_height);
   EXPECT_DOUBLE_EQ(ReadPointSpacing(dir / "aligned" / "segments.json"), scene.segmentation.point_spacing);
 
