@@ -176,7 +176,8 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
       o.width = s.extent[1];
       o.meas = std::min(0.05, 0.5 * s.height_spread / s.height) + 0.002;
       if (opt.use_side_cover) o.side_cover = s.side_cover;
-      out.boxed += o.side_cover >= kOpenCoverHi;
+      // Past the ramp's middle an open class keeps under a seventh of its claim: counted as left out.
+      out.boxed += o.side_cover >= 0.5 * (kOpenCoverLo + kOpenCoverHi);
       flat.push_back(o);
       flat_segments.push_back(&s);
       ++horizontal;
