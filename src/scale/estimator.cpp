@@ -413,15 +413,14 @@ ScaleEstimate EstimateScale(const std::vector<PlaneSegment>& segments, const Sca
   const bool partial_floor = UsesPartialFloor(ctx, opt);
   const ClassComponents cc = scale_internal::EnabledComponents(priors);
   const Candidates cand = scale_internal::FindCandidates(segments, ctx, opt, !cc.doors.empty());
+  // A refusal (or an ambiguous reading) says what was left out, so that a user can tell a bare
+  // room from a tilted model or a room of cabinets.
+  const std::string left_out = scale_internal::LeftOutNote(cand, opt);
   try {
     ScaleEstimate est = EstimateFromCandidates(cand, cc, ctx, priors, opt, partial_floor);
-    const std::string left_out = scale_internal::LeftOutNote(cand, opt);
     if (est.status == "ambiguous" && !left_out.empty()) est.warnings.push_back(left_out);
     return est;
   } catch (const Error& e) {
-    // A refusal says what was left out, so that a user can tell a bare room from a tilted model
-    // or a room of cabinets.
-    const std::string left_out = scale_internal::LeftOutNote(cand, opt);
     if (e.kind() != ErrorKind::kScaleUndetermined || left_out.empty()) throw;
     throw Error(e.kind(), e.what() + ("; " + left_out));
   }

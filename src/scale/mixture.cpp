@@ -38,16 +38,17 @@ double SidesTerm(const Observation& o, const Component& c) {
   return kLogSmall * std::clamp((o.side_cover - kOpenCoverLo) / (kOpenCoverHi - kOpenCoverLo), 0.0, 1.0);
 }
 
-// log of the size factor of observation o for component c at scale exp(u), with its sides'.
-double SizeTerm(const Observation& o, const Component& c, double s) {
-  const double sides = SidesTerm(o, c);
-  if (o.length <= 0) return sides;
-  if (o.run_length * s < kSizeSlack * c.min_length || o.run_width * s < kSizeSlack * c.min_width)
-    return kLogSmall + sides;
+// log of the size factor of observation o for component c at scale exp(u).
+double SizeGate(const Observation& o, const Component& c, double s) {
+  if (o.length <= 0) return 0;
+  if (o.run_length * s < kSizeSlack * c.min_length || o.run_width * s < kSizeSlack * c.min_width) return kLogSmall;
   if (c.max_length > 0 && (o.length * s > c.max_length / kMaxSizeSlack || o.width * s > c.max_width / kMaxSizeSlack))
-    return kLogSmall + sides;
-  return sides;
+    return kLogSmall;
+  return 0;
 }
+
+// What the surface's footprint and sides say of component c, at scale exp(u).
+double SizeTerm(const Observation& o, const Component& c, double s) { return SizeGate(o, c, s) + SidesTerm(o, c); }
 
 double LogNormalPdf(double x, double m, double s) {
   const double z = (x - m) / s;
@@ -130,6 +131,7 @@ ClassComponents EnabledComponents(const PriorTable& priors) {
     const FurniturePrior& c = classes[k];
     const double pi = (1 - priors.background_weight) * c.weight / total_w;
     auto& comps = c.surface == PriorSurface::kVerticalTop ? out.doors : out.horizontal;
+    const std::size_t first = comps.size();
     if (c.marks.empty()) {
       // Discrete marks are exact sizes by design; a class of one Gaussian gets its heavy tail.
       const double tw = c.tail_weight;
@@ -145,7 +147,7 @@ ClassComponents EnabledComponents(const PriorTable& priors) {
         comps.push_back({static_cast<int>(k), m, c.mark_sd, std::log(m), c.mark_sd / m, pi / c.marks.size(), c.min_length,
                          c.min_width, c.max_length, c.max_width});
     }
-    for (auto it = comps.rbegin(); it != comps.rend() && it->cls == static_cast<int>(k); ++it) it->open_below = c.open_below;
+    for (std::size_t j = first; j < comps.size(); ++j) comps[j].open_below = c.open_below;
   }
   return out;
 }
@@ -193,10 +195,12 @@ Candidates FindCandidates(const std::vector<PlaneSegment>& segments, const Scale
       out.is_door.push_back(true);
     }
   }
-  if (horizontal == 0)
+  if (horizontal == 0) {
+    const std::string left_out = LeftOutNote(out, opt);
     throw Error(ErrorKind::kScaleUndetermined,
                 "scale undetermined: no horizontal surfaces above the floor (seats, table tops, counters) were found" +
-                    (out.tilted > 0 ? "; " + LeftOutNote(out, opt) : std::string()));
+                    (left_out.empty() ? left_out : "; " + left_out));
+  }
   FindRuns(flat, flat_segments);
   out.obs.insert(out.obs.begin(), flat.begin(), flat.end());
   out.is_door.insert(out.is_door.begin(), flat.size(), false);
